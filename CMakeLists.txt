@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.22)
+# The version here is the single source of truth: version.h, --version, man pages and
+# debian/changelog are checked against it.
+project(probe-tools VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(OpenEXR 3.1 CONFIG REQUIRED)
+find_package(Imath CONFIG REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+# OpenColorIO installs its CMake config where find_package cannot see it (build-notes §2.2).
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+pkg_check_modules(DEFLATE IMPORTED_TARGET libdeflate)
+find_program(POD2MAN pod2man REQUIRED)
+find_program(PODCHECKER podchecker)
+
+# Where installed tools find their data and the OpenImageIO plugin.
+set(PROBE_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/probe-tools")
+set(PROBE_PLUGINDIR "${CMAKE_INSTALL_FULL_LIBDIR}/probe-tools")
+
+add_subdirectory(libprobe)
+add_subdirectory(apps)
+add_subdirectory(man)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/probe-tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

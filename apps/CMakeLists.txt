@@ -1,0 +1,1 @@
+# one executable per tool

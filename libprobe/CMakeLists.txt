@@ -1,0 +1,18 @@
+# libprobe: the library every tool is a thin main over. Static, not installed.
+file(GLOB PROBE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+configure_file(include/probe/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/probe/version.h @ONLY)
+add_library(probe STATIC ${PROBE_SOURCES})
+target_include_directories(probe PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_link_libraries(probe PUBLIC Imath::Imath OpenEXR::OpenEXR nlohmann_json::nlohmann_json
+  Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(probe PRIVATE
+  PROBE_DATADIR="${PROBE_DATADIR}" PROBE_PLUGINDIR="${PROBE_PLUGINDIR}"
+  PROBE_BUILD_PLUGINDIR="${CMAKE_CURRENT_BINARY_DIR}/oiio"
+  PROBE_SOURCE_DATADIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_options(probe PRIVATE -Wall -Wextra)
+
+# The OpenImageIO + OpenColorIO plugin: loaded with dlopen only when a tool needs a format
+# other than EXR / RGBE / PFM, or writes a preview, because linking OIIO costs ~0.37 s at every
+# process start (DESIGN §2).
+add_subdirectory(oiio)

@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One unit-test binary, one source file per libprobe header (tests/unit/<header>_test.cpp).
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+add_executable(unit_tests ${UNIT_SOURCES})
+target_link_libraries(unit_tests PRIVATE probe GTest::gtest GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE
+  PROBE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  PROBE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PROBE_REPO_DATA="${PROJECT_SOURCE_DIR}/data")
+# Tests needing the plugin find it next to the build's libprobe.
+add_dependencies(unit_tests probe_oiio)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
