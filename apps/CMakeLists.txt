@@ -1,1 +1,16 @@
-# one executable per tool
+# Shared CLI layer (option parsing, error → exit status, diagnostics); not part of libprobe,
+# which never prints.
+add_library(probe_cli STATIC common/tool.cpp)
+target_include_directories(probe_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(probe_cli PUBLIC probe CLI11::CLI11)
+
+set(PROBE_TOOLS "" CACHE INTERNAL "")
+function(probe_tool name)
+  add_executable(${name} ${name}/main.cpp)
+  target_link_libraries(${name} PRIVATE probe_cli)
+  add_dependencies(${name} probe_oiio)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(PROBE_TOOLS ${PROBE_TOOLS} ${name} CACHE INTERNAL "")
+endfunction()
+
+probe_tool(probe-convert)

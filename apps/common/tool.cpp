@@ -1,0 +1,154 @@
+#include "tool.h"
+
+#include "probe/error.h"
+#include "probe/exr_io.h"
+#include "probe/version.h"
+
+#include <unistd.h>
+
+#include <iostream>
+#include <new>
+
+namespace probe::cli {
+namespace {
+
+std::string g_name = "probe";
+bool g_quiet = false;
+bool g_verbose = false;
+
+}  // namespace
+
+void set_tool_name(const std::string& name) { g_name = name; }
+void set_verbosity(bool quiet, bool verbose) {
+  g_quiet = quiet;
+  g_verbose = verbose;
+}
+void warn(const std::string& m) {
+  if (!g_quiet) std::cerr << g_name << ": warning: " << m << "\n";
+}
+void note(const std::string& m) {
+  if (g_verbose) std::cerr << g_name << ": " << m << "\n";
+}
+void info(const std::string& m) {
+  if (!g_quiet) std::cerr << g_name << ": " << m << "\n";
+}
+
+ReadOptions CommonOptions::read_options() const {
+  ReadOptions r;
+  r.subimage = subimage;
+  r.allow_ldr = allow_ldr;
+  r.nan = nan == "zero" ? NanPolicy::kZero : NanPolicy::kError;
+  return r;
+}
+
+Layout CommonOptions::resolve_layout(const std::string& path, int width, int height,
+                                     const std::optional<std::string>& attribute) const {
+  std::optional<LayoutKind> kind;
+  if (layout) {
+    kind = parse_layout(*layout);
+  } else {
+    kind = detect_layout(width, height, attribute);
+    if (!kind)
+      throw DataError(path, "cannot tell the layout of a " + std::to_string(width) + "x" +
+                                std::to_string(height) + " image; give --layout");
+  }
+  try {
+    return Layout(*kind, width, height);
+  } catch (const DataError& e) {
+    throw DataError(path, e.what());
+  }
+}
+
+double CommonOptions::resolve_orientation(const ImageMeta& meta) const {
+  if (orientation_deg) return *orientation_deg;
+  if (meta.orientation_deg) return *meta.orientation_deg;
+  return 0.0;
+}
+
+bool CommonOptions::show_progress() const {
+  if (no_progress) return false;
+  return progress || ::isatty(STDERR_FILENO);
+}
+
+void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets) {
+  if (sets & kProbeOptions) {
+    app.add_option("--layout", o.layout,
+                   "Input layout: latlong, mirrorball, angular, cube-vcross, cube-hcross, "
+                   "cube-strip (default: from metadata or aspect ratio)");
+    app.add_option("--orientation", o.orientation_deg,
+                   "Compass azimuth (degrees clockwise from north) the map centre faces "
+                   "(default: file metadata, else 0)");
+    app.add_option("--colorspace", o.colorspace,
+                   "OpenColorIO name of the input colour space (default: file metadata, else lin_rec709)");
+  }
+  if (sets & kPhotometryOptions) {
+    app.add_option("--nits-per-unit", o.nits_per_unit, "cd/m² per unit of pixel luminance");
+    app.add_option("--calibrate-lux", o.calibrate_lux,
+                   "Scale so the upper hemisphere's horizontal illuminance is this many lux");
+  }
+  if (sets & kIoOptions) {
+    app.add_option("--subimage", o.subimage, "EXR part / subimage to read (default: first RGB one)")
+        ->check(CLI::NonNegativeNumber);
+    app.add_flag("--allow-ldr", o.allow_ldr, "Accept 8/16-bit images (decoded from sRGB)");
+    app.add_option("--nan", o.nan, "NaN/Inf pixels: error (exit 65) or zero")
+        ->check(CLI::IsMember({"error", "zero"}))
+        ->capture_default_str();
+    app.add_option("--threads", o.threads, "Worker threads (default 0: one per core)")
+        ->check(CLI::NonNegativeNumber);
+  }
+  if (sets & kReportOptions) {
+    app.add_flag("--json", o.json, "Machine-readable results on stdout, one JSON object per line");
+    app.add_flag("-q,--quiet", o.quiet, "No warnings or notes on stderr");
+    app.add_flag("-v,--verbose", o.verbose, "More notes on stderr");
+    auto* p = app.add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+    auto* np = app.add_flag("--no-progress", o.no_progress, "Never show progress");
+    p->excludes(np);
+    app.get_option("--quiet")->excludes("--verbose");
+  }
+}
+
+int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  app.set_version_flag("--version", std::string(app.get_name()) + " " + kVersion);
+  set_tool_name(app.get_name());
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const CLI::CallForVersion& e) {
+    app.exit(e);
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    // Why: CLI11 returns its own codes (105, 106, ...); scripts only know sysexits (build notes §2.5).
+    std::cerr << app.get_name() << ": error: " << e.what() << "\n"
+              << "Run with --help for more information.\n";
+    return kExitUsage;
+  }
+  try {
+    return body();
+  } catch (const Error& e) {
+    std::cerr << g_name << ": error: " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const std::bad_alloc&) {
+    std::cerr << g_name << ": error: out of memory\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << g_name << ": internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta) {
+  if (c.negative > 0)
+    warn("\"" + path + "\": " + std::to_string(c.negative) +
+         " negative channel values set to 0, the first at pixel (" + std::to_string(c.first_negative_x) +
+         ", " + std::to_string(c.first_negative_y) + ")");
+  if (c.nan + c.inf > 0)
+    warn("\"" + path + "\": " + std::to_string(c.nan + c.inf) +
+         " NaN/Inf channel values set to 0 (--nan zero), the first at pixel (" +
+         std::to_string(c.first_bad_x) + ", " + std::to_string(c.first_bad_y) + ")");
+  if (meta.alpha_ignored) warn("\"" + path + "\": alpha channel ignored");
+}
+
+}  // namespace probe::cli

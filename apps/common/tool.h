@@ -1,0 +1,66 @@
+// What every tool's main shares: the common options, the one place that maps libprobe's typed
+// errors and CLI11's parse errors to a message on stderr and a documented exit status, and
+// diagnostics (warnings, -v notes) that go to stderr only.
+#pragma once
+
+#include "probe/image_io.h"
+#include "probe/layout.h"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace probe::cli {
+
+struct CommonOptions {
+  std::optional<std::string> layout;
+  std::optional<double> orientation_deg;
+  std::optional<double> nits_per_unit;
+  std::optional<double> calibrate_lux;
+  std::optional<std::string> colorspace;
+  int threads = 0;
+  int subimage = -1;
+  bool allow_ldr = false;
+  std::string nan = "error";
+  bool json = false;
+  bool quiet = false;
+  bool verbose = false;
+  bool progress = false;     // --progress
+  bool no_progress = false;  // --no-progress
+
+  ReadOptions read_options() const;
+  // The layout for an image: --layout if given (checked against the size), else the file's
+  // attribute or its aspect ratio. Throws DataError naming the file when undecidable.
+  Layout resolve_layout(const std::string& path, int width, int height,
+                        const std::optional<std::string>& attribute) const;
+  // --orientation, else the file's probe:orientation, else 0.
+  double resolve_orientation(const ImageMeta& meta) const;
+  // Progress bars: only on a terminal unless forced.
+  bool show_progress() const;
+};
+
+// Which groups of common options a tool takes.
+enum CommonSet : unsigned {
+  kIoOptions = 1,          // --subimage --allow-ldr --nan --threads
+  kProbeOptions = 2,       // --layout --orientation --colorspace
+  kPhotometryOptions = 4,  // --nits-per-unit --calibrate-lux
+  kReportOptions = 8,      // --json -q -v --progress --no-progress
+};
+void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets);
+
+// Parses argv and runs body; returns the exit status (DESIGN §6). Never lets an exception out.
+int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+// Diagnostics on stderr, prefixed with the tool's name.
+void set_tool_name(const std::string& name);
+void set_verbosity(bool quiet, bool verbose);
+void warn(const std::string& message);
+void note(const std::string& message);   // shown with -v
+void info(const std::string& message);   // shown unless -q
+
+// Reports the pixel checks of a finished read (negatives set to 0, NaN set to 0) as warnings.
+void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta);
+
+}  // namespace probe::cli

@@ -1,0 +1,331 @@
+#include "probe/exr_io.h"
+
+#include "probe/error.h"
+
+#include <Iex.h>
+#include <ImfChannelList.h>
+#include <ImfChromaticitiesAttribute.h>
+#include <ImfCompressionAttribute.h>
+#include <ImfEnvmapAttribute.h>
+#include <ImfFloatAttribute.h>
+#include <ImfDoubleAttribute.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputPart.h>
+#include <ImfIntAttribute.h>
+#include <ImfMultiPartInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfPartType.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <ImfThreading.h>
+#include <ImfVersion.h>
+#include <Imath/half.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <thread>
+
+namespace probe {
+namespace {
+
+const char* compression_name(Imf::Compression c) {
+  switch (c) {
+    case Imf::NO_COMPRESSION: return "none";
+    case Imf::RLE_COMPRESSION: return "rle";
+    case Imf::ZIPS_COMPRESSION: return "zips";
+    case Imf::ZIP_COMPRESSION: return "zip";
+    case Imf::PIZ_COMPRESSION: return "piz";
+    case Imf::PXR24_COMPRESSION: return "pxr24";
+    case Imf::B44_COMPRESSION: return "b44";
+    case Imf::B44A_COMPRESSION: return "b44a";
+    case Imf::DWAA_COMPRESSION: return "dwaa";
+    case Imf::DWAB_COMPRESSION: return "dwab";
+    default: return "unknown";
+  }
+}
+
+Imf::Compression parse_compression(const std::string& name) {
+  static const std::pair<const char*, Imf::Compression> kNames[] = {
+      {"none", Imf::NO_COMPRESSION}, {"rle", Imf::RLE_COMPRESSION},
+      {"zips", Imf::ZIPS_COMPRESSION}, {"zip", Imf::ZIP_COMPRESSION},
+      {"piz", Imf::PIZ_COMPRESSION}, {"pxr24", Imf::PXR24_COMPRESSION},
+      {"b44", Imf::B44_COMPRESSION}, {"b44a", Imf::B44A_COMPRESSION},
+      {"dwaa", Imf::DWAA_COMPRESSION}, {"dwab", Imf::DWAB_COMPRESSION}};
+  for (const auto& [n, c] : kNames)
+    if (name == n) return c;
+  throw UsageError("unknown EXR compression '" + name +
+                   "' (none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab)");
+}
+
+// Rows per compressed block, so strips can hold whole blocks (build notes: ≥ 8 per call).
+int lines_per_block(Imf::Compression c) {
+  switch (c) {
+    case Imf::ZIP_COMPRESSION: case Imf::PXR24_COMPRESSION: return 16;
+    case Imf::PIZ_COMPRESSION: case Imf::B44_COMPRESSION: case Imf::B44A_COMPRESSION:
+    case Imf::DWAA_COMPRESSION: return 32;
+    case Imf::DWAB_COMPRESSION: return 256;
+    default: return 1;
+  }
+}
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+// Copies the attributes our tools understand into meta.
+void read_attributes(const Imf::Header& h, ImageMeta* meta) {
+  if (const auto* a = h.findTypedAttribute<Imf::EnvmapAttribute>("envMap"))
+    meta->layout = a->value() == Imf::ENVMAP_CUBE ? "cube" : "latlong";
+  if (const auto* a = h.findTypedAttribute<Imf::StringAttribute>("probe:layout"))
+    meta->layout = a->value();
+  if (const auto* a = h.findTypedAttribute<Imf::FloatAttribute>("probe:orientation"))
+    meta->orientation_deg = a->value();
+  if (const auto* a = h.findTypedAttribute<Imf::FloatAttribute>("probe:nitsPerUnit"))
+    meta->nits_per_unit = a->value();
+  if (const auto* a = h.findTypedAttribute<Imf::StringAttribute>("probe:colorspace"))
+    meta->colorspace = a->value();
+  if (const auto* a = h.findTypedAttribute<Imf::StringAttribute>("probe:lights"))
+    meta->lights_json = a->value();
+  if (const auto* a = h.findTypedAttribute<Imf::FloatAttribute>("whiteLuminance"))
+    meta->white_luminance = a->value();
+  if (const auto* a = h.findTypedAttribute<Imf::ChromaticitiesAttribute>("chromaticities")) {
+    const Imf::Chromaticities& c = a->value();
+    Chromaticities ch;
+    ch.red = {c.red.x, c.red.y};
+    ch.green = {c.green.x, c.green.y};
+    ch.blue = {c.blue.x, c.blue.y};
+    ch.white = {c.white.x, c.white.y};
+    meta->chromaticities = ch;
+  }
+  if (const auto* a = h.findTypedAttribute<Imf::StringAttribute>("capDate"))
+    meta->extra["capDate"] = a->value();
+  for (const char* name : {"utcOffset", "latitude", "longitude", "altitude"})
+    if (const auto* a = h.findTypedAttribute<Imf::FloatAttribute>(name))
+      meta->extra[name] = format_number(a->value());
+  meta->compression = compression_name(h.compression());
+}
+
+class ExrSource final : public RowSource {
+ public:
+  ExrSource(const std::string& path, int part) : path_(path) {
+    file_ = std::make_unique<Imf::MultiPartInputFile>(path.c_str());
+    part_ = choose_part(part);
+    input_ = std::make_unique<Imf::InputPart>(*file_, part_);
+    const Imf::Header& h = input_->header();
+    const std::string type = h.hasType() ? h.type() : Imf::SCANLINEIMAGE;
+    if (type != Imf::SCANLINEIMAGE && type != Imf::TILEDIMAGE)
+      throw DataError(path_, "EXR part " + std::to_string(part_) + " is " + type +
+                                 ", not a flat image");
+    dw_ = h.dataWindow();
+    width_ = dw_.max.x - dw_.min.x + 1;
+    height_ = dw_.max.y - dw_.min.y + 1;
+    if (width_ <= 0 || height_ <= 0)
+      throw DataError(path_, "empty EXR data window");
+    pick_channels(h);
+    read_attributes(h, &meta_);
+    meta_.format = "openexr";
+    const Imath::Box2i disp = h.displayWindow();
+    if (disp != dw_)
+      meta_.extra["exr:dataWindowDiffers"] = "1";
+    strip_ = std::max(64, 8 * lines_per_block(h.compression()));
+  }
+
+  int preferred_strip() const override { return strip_; }
+
+  void read_rows(int n, float* r, float* g, float* b) override {
+    const int y0 = dw_.min.y + next_row_;
+    Imf::FrameBuffer fb;
+    const Imath::V2i origin(dw_.min.x, y0);
+    float* planes[3] = {r, g, b};
+    for (int c = 0; c < channel_count_; ++c)
+      fb.insert(channels_[c], Imf::Slice::Make(Imf::FLOAT, planes[c], origin, width_, n,
+                                               sizeof(float), sizeof(float) * width_));
+    input_->setFrameBuffer(fb);
+    try {
+      input_->readPixels(y0, y0 + n - 1);
+    } catch (const std::exception& e) {
+      throw DataError(path_, "corrupt or truncated EXR data in rows " +
+                                 std::to_string(next_row_) + "-" +
+                                 std::to_string(next_row_ + n - 1) + ": " + e.what());
+    }
+    if (channel_count_ == 1) {
+      std::memcpy(g, r, sizeof(float) * width_ * n);
+      std::memcpy(b, r, sizeof(float) * width_ * n);
+    }
+    next_row_ += n;
+  }
+
+ private:
+  static bool has_rgb(const Imf::ChannelList& ch) {
+    return ch.findChannel("R") && ch.findChannel("G") && ch.findChannel("B");
+  }
+
+  int choose_part(int requested) const {
+    const int parts = file_->parts();
+    if (requested >= 0) {
+      if (requested >= parts)
+        throw UsageError("--subimage " + std::to_string(requested) + " is out of range: the file has " +
+                             std::to_string(parts) + " part(s)",
+                         path_);
+      return requested;
+    }
+    for (int p = 0; p < parts; ++p) {
+      const Imf::ChannelList& ch = file_->header(p).channels();
+      if (has_rgb(ch) || ch.findChannel("Y")) return p;
+    }
+    throw DataError(path_, "no part has R, G, B or Y channels");
+  }
+
+  void pick_channels(const Imf::Header& h) {
+    const Imf::ChannelList& ch = h.channels();
+    int count = 0;
+    for (auto it = ch.begin(); it != ch.end(); ++it) ++count;
+    if (has_rgb(ch)) {
+      channels_[0] = "R";
+      channels_[1] = "G";
+      channels_[2] = "B";
+      channel_count_ = 3;
+      meta_.source_channels = ch.findChannel("A") ? 4 : 3;
+      meta_.alpha_ignored = ch.findChannel("A") != nullptr;
+    } else if (ch.findChannel("Y")) {
+      if (ch.findChannel("RY") || ch.findChannel("BY"))
+        throw DataError(path_, "luminance/chroma (RY, BY) EXR is not supported; convert it to RGB");
+      channels_[0] = "Y";
+      channel_count_ = 1;
+      meta_.source_channels = 1;
+    } else {
+      throw DataError(path_, "part " + std::to_string(part_) + " has no R, G, B or Y channels");
+    }
+    const Imf::Channel* first = ch.findChannel(channels_[0].c_str());
+    if (first->xSampling != 1 || first->ySampling != 1)
+      throw DataError(path_, "subsampled channels are not supported");
+    meta_.pixel_type = first->type == Imf::HALF ? "half" : first->type == Imf::FLOAT ? "float" : "uint";
+    if (count > meta_.source_channels)
+      meta_.extra["exr:otherChannels"] = std::to_string(count - meta_.source_channels);
+  }
+
+  std::string path_;
+  std::unique_ptr<Imf::MultiPartInputFile> file_;
+  std::unique_ptr<Imf::InputPart> input_;
+  int part_ = 0;
+  Imath::Box2i dw_;
+  std::string channels_[3];
+  int channel_count_ = 0;
+  int strip_ = 64;
+};
+
+// Largest finite magnitude in the image, to decide whether half can hold it.
+float max_abs(const Image& img) {
+  float m = 0.0f;
+  for (int c = 0; c < 3; ++c) {
+    const float* p = img.plane(c);
+    for (std::size_t i = 0; i < img.pixel_count(); ++i)
+      if (std::isfinite(p[i])) m = std::max(m, std::fabs(p[i]));
+  }
+  return m;
+}
+
+void add_attributes(const ImageMeta& meta, Imf::Header* h) {
+  if (meta.layout) {
+    h->insert("probe:layout", Imf::StringAttribute(*meta.layout));
+    if (*meta.layout == "latlong") Imf::addEnvmap(*h, Imf::ENVMAP_LATLONG);
+    if (*meta.layout == "cube-strip") Imf::addEnvmap(*h, Imf::ENVMAP_CUBE);
+  }
+  if (meta.orientation_deg)
+    h->insert("probe:orientation", Imf::FloatAttribute(static_cast<float>(*meta.orientation_deg)));
+  if (meta.nits_per_unit)
+    h->insert("probe:nitsPerUnit", Imf::FloatAttribute(static_cast<float>(*meta.nits_per_unit)));
+  if (meta.colorspace) h->insert("probe:colorspace", Imf::StringAttribute(*meta.colorspace));
+  if (!meta.lights_json.empty()) h->insert("probe:lights", Imf::StringAttribute(meta.lights_json));
+  if (meta.chromaticities) {
+    const Chromaticities& c = *meta.chromaticities;
+    Imf::addChromaticities(
+        *h, Imf::Chromaticities(Imath::V2f(c.red[0], c.red[1]), Imath::V2f(c.green[0], c.green[1]),
+                                Imath::V2f(c.blue[0], c.blue[1]), Imath::V2f(c.white[0], c.white[1])));
+  }
+  for (const auto& [name, value] : meta.extra) {
+    if (name == "capDate") {
+      h->insert(name, Imf::StringAttribute(value));
+    } else if (name == "utcOffset" || name == "latitude" || name == "longitude" || name == "altitude") {
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      if (end != value.c_str()) h->insert(name, Imf::FloatAttribute(static_cast<float>(v)));
+    }
+  }
+}
+
+}  // namespace
+
+bool looks_like_exr(const unsigned char* head, std::size_t n) {
+  return n >= 4 && head[0] == 0x76 && head[1] == 0x2f && head[2] == 0x31 && head[3] == 0x01;
+}
+
+void set_exr_threads(int threads) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Imf::setGlobalThreadCount(threads);
+}
+
+std::unique_ptr<RowSource> open_exr(const std::string& path, int part) {
+  try {
+    return std::make_unique<ExrSource>(path, part);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw DataError(path, std::string("not a readable EXR file: ") + e.what());
+  }
+}
+
+std::vector<std::string> write_exr(const std::string& path, const Image& img,
+                                   const WriteOptions& opt) {
+  std::vector<std::string> notes;
+  const Imf::Compression compression = parse_compression(opt.compression);
+  bool half = opt.half;
+  if (half && max_abs(img) > 65504.0f) {
+    half = false;
+    notes.push_back("values exceed the half-float range (65504): wrote float instead of half");
+  }
+  Imf::Header h(img.width(), img.height());
+  h.compression() = compression;
+  add_attributes(img.meta, &h);
+  const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
+  static const char* kNames[3] = {"R", "G", "B"};
+  for (const char* n : kNames) h.channels().insert(n, Imf::Channel(type));
+  try {
+    Imf::OutputFile out(path.c_str(), h);
+    const int w = img.width();
+    const int strip = std::max(64, 8 * lines_per_block(compression));
+    std::vector<Imath::half> buf(half ? static_cast<std::size_t>(w) * strip * 3 : 0);
+    for (int y0 = 0; y0 < img.height(); y0 += strip) {
+      const int n = std::min(strip, img.height() - y0);
+      Imf::FrameBuffer fb;
+      const Imath::V2i origin(0, y0);
+      for (int c = 0; c < 3; ++c) {
+        const float* src = img.plane(c) + static_cast<std::size_t>(y0) * w;
+        if (half) {
+          Imath::half* dst = buf.data() + static_cast<std::size_t>(c) * w * strip;
+          for (std::size_t i = 0; i < static_cast<std::size_t>(w) * n; ++i) dst[i] = src[i];
+          fb.insert(kNames[c], Imf::Slice::Make(Imf::HALF, dst, origin, w, n, sizeof(Imath::half),
+                                                sizeof(Imath::half) * w));
+        } else {
+          fb.insert(kNames[c], Imf::Slice::Make(Imf::FLOAT, src, origin, w, n, sizeof(float),
+                                                sizeof(float) * w));
+        }
+      }
+      out.setFrameBuffer(fb);
+      out.writePixels(n);
+    }
+  } catch (const Iex::ErrnoExc& e) {
+    throw IoError(kExitCantCreate, path, e.what());
+  } catch (const std::exception& e) {
+    throw IoError(kExitIo, path, e.what());
+  }
+  return notes;
+}
+
+}  // namespace probe

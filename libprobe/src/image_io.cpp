@@ -1,0 +1,298 @@
+#include "probe/image_io.h"
+
+#include "probe/error.h"
+#include "probe/exr_io.h"
+#include "probe/oiio_plugin.h"
+#include "probe/pfm.h"
+#include "probe/rgbe.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+namespace probe {
+namespace {
+
+// Why: the sRGB transfer function (IEC 61966-2-1) undoes the encoding of 8-bit images so that
+// --allow-ldr gives scene-linear(ish) values; LDR probes are clipped anyway.
+float srgb_to_linear(float v) {
+  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.rfind('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string base_of(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+mode_t process_umask() {
+  static const mode_t mask = [] {
+    const mode_t m = umask(022);
+    umask(m);
+    return m;
+  }();
+  return mask;
+}
+
+// Copies standard input into a new temporary file; returns its path.
+std::string copy_stdin() {
+  const char* dir = std::getenv("TMPDIR");
+  std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/probe-stdin.XXXXXX";
+  std::vector<char> name(tmpl.begin(), tmpl.end());
+  name.push_back('\0');
+  const int fd = mkstemp(name.data());
+  if (fd < 0) throw IoError(kExitIo, "-", std::string("cannot buffer standard input: ") + strerror(errno));
+  std::vector<char> buf(1 << 20);
+  for (;;) {
+    const ssize_t got = ::read(STDIN_FILENO, buf.data(), buf.size());
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(name.data());
+      throw IoError(kExitIo, "-", std::string("reading standard input: ") + strerror(err));
+    }
+    if (::write(fd, buf.data(), static_cast<std::size_t>(got)) != got) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(name.data());
+      throw IoError(kExitIo, "-", std::string("buffering standard input: ") + strerror(err));
+    }
+  }
+  ::close(fd);
+  return name.data();
+}
+
+std::unique_ptr<RowSource> open_by_content(const std::string& file, const std::string& shown,
+                                           int subimage) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0)
+    throw IoError(kExitNoInput, shown, std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw IoError(kExitNoInput, shown, "not a regular file");
+  if (st.st_size == 0) throw DataError(shown, "empty file");
+  unsigned char head[16] = {};
+  std::size_t n = 0;
+  {
+    FILE* f = std::fopen(file.c_str(), "rb");
+    if (!f) throw IoError(kExitNoInput, shown, std::strerror(errno));
+    n = std::fread(head, 1, sizeof head, f);
+    std::fclose(f);
+  }
+  try {
+    if (looks_like_exr(head, n)) return open_exr(file, subimage);
+    if (looks_like_rgbe(head, n)) return open_rgbe(file);
+    if (looks_like_pfm(head, n)) return open_pfm(file);
+    return format_plugin().open(file, subimage);
+  } catch (Error& e) {
+    if (e.path() == shown || shown == file) throw;
+    // Re-attribute errors about the stdin copy to "-".
+    throw Error(e.exit_code(), shown, std::string(e.what()).substr(e.path().size() + 4));
+  }
+}
+
+}  // namespace
+
+CheckedSource::CheckedSource(std::unique_ptr<RowSource> inner, std::string path,
+                             const ReadOptions& opt)
+    : inner_(std::move(inner)), path_(std::move(path)), opt_(opt) {
+  width_ = inner_->width();
+  height_ = inner_->height();
+  meta_ = inner_->meta();
+  const std::string& t = meta_.pixel_type;
+  const bool integer = t == "uint8" || t == "uint16" || t == "int8" || t == "int16";
+  if (integer && !opt_.allow_ldr)
+    throw DataError(path_, "is a " + t + " (low dynamic range) image, not an HDR probe; "
+                           "use --allow-ldr to read it anyway");
+  srgb_decode_ = integer && t == "uint8";
+}
+
+CheckedSource::~CheckedSource() {
+  inner_.reset();
+  if (!stdin_copy_.empty()) ::unlink(stdin_copy_.c_str());
+}
+
+void CheckedSource::read_rows(int n, float* r, float* g, float* b) {
+  const int y0 = next_row_;
+  inner_->read_rows(n, r, g, b);
+  next_row_ += n;
+  const std::size_t count = static_cast<std::size_t>(n) * width_;
+  float* planes[3] = {r, g, b};
+  for (float* p : planes) {
+    for (std::size_t i = 0; i < count; ++i) {
+      float v = p[i];
+      if (!std::isfinite(v)) {
+        if (std::isnan(v)) ++census_.nan; else ++census_.inf;
+        if (census_.first_bad_y < 0) {
+          census_.first_bad_x = static_cast<int>(i % width_);
+          census_.first_bad_y = y0 + static_cast<int>(i / width_);
+        }
+        p[i] = 0.0f;
+      } else if (v < 0.0f) {
+        ++census_.negative;
+        if (census_.first_negative_y < 0) {
+          census_.first_negative_x = static_cast<int>(i % width_);
+          census_.first_negative_y = y0 + static_cast<int>(i / width_);
+        }
+        p[i] = 0.0f;
+      } else if (srgb_decode_) {
+        p[i] = srgb_to_linear(v);
+      }
+    }
+  }
+  const bool bad = census_.nan + census_.inf > 0;
+  if (bad && opt_.nan == NanPolicy::kError && next_row_ == height_) {
+    throw DataError(path_, std::to_string(census_.nan) + " NaN and " + std::to_string(census_.inf) +
+                               " Inf channel values, the first at pixel (" +
+                               std::to_string(census_.first_bad_x) + ", " +
+                               std::to_string(census_.first_bad_y) +
+                               "); use --nan zero to set them to 0");
+  }
+}
+
+std::unique_ptr<CheckedSource> open_image(const std::string& path, const ReadOptions& opt) {
+  if (path == "-") {
+    const std::string copy = copy_stdin();
+    try {
+      auto src = std::make_unique<CheckedSource>(open_by_content(copy, "-", opt.subimage), "-", opt);
+      src->stdin_copy_ = copy;
+      return src;
+    } catch (...) {
+      ::unlink(copy.c_str());
+      throw;
+    }
+  }
+  return std::make_unique<CheckedSource>(open_by_content(path, path, opt.subimage), path, opt);
+}
+
+Image read_image(const std::string& path, const ReadOptions& opt, PixelCensus* census) {
+  auto src = open_image(path, opt);
+  Image img = read_all(*src);
+  if (census) *census = src->census();
+  return img;
+}
+
+std::string extension_of(const std::string& path) {
+  const std::string base = base_of(path);
+  const auto dot = base.rfind('.');
+  if (dot == std::string::npos || dot == 0) return "";
+  std::string ext = base.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa {}, sb {};
+  if (a == "-" || b == "-") return false;
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+AtomicOutput::AtomicOutput(std::string target) : target_(std::move(target)) {
+  std::string dir, ext;
+  if (target_ == "-") {
+    const char* t = std::getenv("TMPDIR");
+    dir = t && *t ? t : "/tmp";
+    ext = ".exr";
+  } else {
+    dir = directory_of(target_);
+    const std::string e = extension_of(target_);
+    ext = e.empty() ? "" : "." + e;
+  }
+  // Hidden name with the real extension: OIIO picks writers by extension, and a glob such as
+  // *.exr in a Makefile never sees the temporary.
+  std::string tmpl = dir + "/." + (target_ == "-" ? std::string("probe-stdout") : base_of(target_)) +
+                     ".XXXXXX" + ext;
+  std::vector<char> name(tmpl.begin(), tmpl.end());
+  name.push_back('\0');
+  const int fd = mkstemps(name.data(), static_cast<int>(ext.size()));
+  if (fd < 0)
+    throw IoError(kExitCantCreate, target_, std::string("cannot create output: ") + strerror(errno));
+  ::close(fd);
+  temp_ = name.data();
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void AtomicOutput::commit() {
+  const int fd = ::open(temp_.c_str(), O_RDONLY);
+  if (fd < 0) throw IoError(kExitIo, target_, std::string("output vanished: ") + strerror(errno));
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw IoError(kExitIo, target_, std::string("fsync: ") + strerror(err));
+  }
+  if (target_ == "-") {
+    std::vector<char> buf(1 << 20);
+    ssize_t got;
+    while ((got = ::read(fd, buf.data(), buf.size())) > 0) {
+      ssize_t off = 0;
+      while (off < got) {
+        const ssize_t put = ::write(STDOUT_FILENO, buf.data() + off, static_cast<std::size_t>(got - off));
+        if (put < 0) {
+          if (errno == EINTR) continue;
+          const int err = errno;
+          ::close(fd);
+          throw IoError(kExitIo, "-", std::string("writing standard output: ") + strerror(err));
+        }
+        off += put;
+      }
+    }
+    ::close(fd);
+    ::unlink(temp_.c_str());
+    committed_ = true;
+    return;
+  }
+  ::fchmod(fd, 0666 & ~process_umask());
+  ::close(fd);
+  if (::rename(temp_.c_str(), target_.c_str()) != 0)
+    throw IoError(kExitCantCreate, target_, std::string("cannot rename into place: ") + strerror(errno));
+  committed_ = true;
+}
+
+std::vector<std::string> write_image(AtomicOutput& out, const Image& img, const WriteOptions& opt) {
+  const std::string ext = out.target() == "-" ? "exr" : extension_of(out.target());
+  const std::string& file = out.temp_path();
+  if (ext == "exr") return write_exr(file, img, opt);
+  if (ext == "hdr" || ext == "pic" || ext == "rgbe") {
+    write_rgbe(file, img);
+    return {};
+  }
+  if (ext == "pfm") {
+    write_pfm(file, img);
+    return {};
+  }
+  if (ext == "png" || ext == "jpg" || ext == "jpeg")
+    throw UsageError("." + ext + " is a display format: write a preview instead", out.target());
+  if (ext.empty())
+    throw UsageError("the output name has no extension to choose a format by", out.target());
+  format_plugin().write(file, img, opt);
+  return {};
+}
+
+std::vector<std::string> write_image(const std::string& path, const Image& img,
+                                     const WriteOptions& opt) {
+  if (path == "-" && ::isatty(STDOUT_FILENO))
+    throw UsageError("refusing to write a binary image to a terminal", "-");
+  AtomicOutput out(path);
+  auto notes = write_image(out, img, opt);
+  out.commit();
+  return notes;
+}
+
+}  // namespace probe

@@ -1,0 +1,118 @@
+#include "probe/photometry.h"
+
+#include "probe/colorspace.h"
+#include "probe/error.h"
+
+#include <cmath>
+#include <vector>
+
+namespace probe {
+
+NitsChoice choose_nits(const ImageMeta& meta, std::optional<double> option_nits,
+                       std::optional<double> calibrate_lux, double horizontal_units) {
+  if (option_nits && calibrate_lux)
+    throw UsageError("--nits-per-unit and --calibrate-lux both set the scale: give one");
+  NitsChoice c;
+  if (option_nits) {
+    if (!(*option_nits > 0.0) || !std::isfinite(*option_nits))
+      throw UsageError("--nits-per-unit must be a positive number");
+    c.nits_per_unit = *option_nits;
+    c.rule = "option";
+  } else if (calibrate_lux) {
+    if (!(*calibrate_lux > 0.0) || !std::isfinite(*calibrate_lux))
+      throw UsageError("--calibrate-lux must be a positive illuminance in lux");
+    if (!(horizontal_units > 0.0))
+      throw DataError("", "cannot calibrate: the upper hemisphere is black");
+    c.nits_per_unit = *calibrate_lux / horizontal_units;
+    c.rule = "calibrate-lux";
+  } else if (meta.nits_per_unit && *meta.nits_per_unit > 0.0) {
+    c.nits_per_unit = *meta.nits_per_unit;
+    c.rule = "file-probe:nitsPerUnit";
+  } else if (meta.white_luminance && *meta.white_luminance > 0.0) {
+    c.nits_per_unit = *meta.white_luminance;
+    c.rule = "exr-whiteLuminance";
+  } else if (meta.radiance_exposure && *meta.radiance_exposure > 0.0) {
+    // Why: Radiance stores radiance × EXPOSURE; its readers (pvalue -o, pextrem -o) divide by it
+    // and then use 179 lm/W, so cd/m² = 179 · value / EXPOSURE (anchors.md §4.4).
+    c.nits_per_unit = kRadianceEfficacy / *meta.radiance_exposure;
+    c.rule = "radiance-exposure";
+  }
+  return c;
+}
+
+std::array<double, 3> probe_luminance_weights(const ImageMeta& meta,
+                                              const std::optional<std::string>& colorspace,
+                                              std::string* source) {
+  auto say = [&](const std::string& s) {
+    if (source) *source = s;
+  };
+  if (colorspace) {
+    say("--colorspace " + *colorspace);
+    return luminance_weights(*colorspace);
+  }
+  if (meta.chromaticities) {
+    say("file chromaticities");
+    return luminance_weights(*meta.chromaticities);
+  }
+  if (meta.colorspace) {
+    say("file colorspace " + *meta.colorspace);
+    return luminance_weights(*meta.colorspace);
+  }
+  say("default lin_rec709");
+  return luminance_weights(Chromaticities{});
+}
+
+PhotometryPass::PhotometryPass(const Layout& layout, const std::array<double, 3>& weights,
+                               std::optional<Vec3> normal)
+    : layout_(layout), w_(weights), normal_dir_(normal) {
+  if (normal_dir_) normal_dir_->normalize();
+}
+
+void PhotometryPass::add_rows(int y0, int n, const float* r, const float* g, const float* b,
+                              const float* mask) {
+  const int w = layout_.width();
+  std::vector<double> omega(w), up(w), down(w);
+  for (int k = 0; k < n; ++k) {
+    const int j = y0 + k;
+    layout_.row_weights(j, omega.data(), up.data(), down.data());
+    const std::size_t o = static_cast<std::size_t>(k) * w;
+    double s_up = 0, s_down = 0, s_l = 0, s_o = 0, s_lu = 0, s_ou = 0, s_n = 0;
+    for (int i = 0; i < w; ++i) {
+      if (omega[i] <= 0.0) continue;
+      if (mask && !(mask[o + i] > 0.0f)) continue;
+      const double y = w_[0] * r[o + i] + w_[1] * g[o + i] + w_[2] * b[o + i];
+      s_up += y * up[i];
+      s_down += y * down[i];
+      s_l += y * omega[i];
+      s_o += omega[i];
+      // Why: for means and ranges a pixel belongs to the upper hemisphere when most of its
+      // cosine weight lies above the horizon (only pixels the horizon cuts have both); the
+      // illuminance above uses the exact clipped weights instead.
+      if (up[i] > down[i]) {
+        s_lu += y * omega[i];
+        s_ou += omega[i];
+      }
+      Vec3 d;
+      if (normal_dir_ && layout_.direction(i + 0.5, j + 0.5, &d)) {
+        const double c = normal_dir_->dot(d);
+        if (c > 0.0) s_n += y * omega[i] * c;
+      }
+    }
+    up_ += s_up;
+    down_ += s_down;
+    sum_l_ += s_l;
+    sum_omega_ += s_o;
+    sum_l_up_ += s_lu;
+    sum_omega_up_ += s_ou;
+    normal_ += s_n;
+  }
+}
+
+PhotometryPass measure(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
+                       std::optional<Vec3> normal) {
+  PhotometryPass pass(layout, weights, normal);
+  pass.add_rows(0, img.height(), img.plane(0), img.plane(1), img.plane(2));
+  return pass;
+}
+
+}  // namespace probe
