@@ -31,6 +31,7 @@ set(PROBE_PLUGINDIR "${CMAKE_INSTALL_FULL_LIBDIR}/probe-tools")
 add_subdirectory(libprobe)
 add_subdirectory(apps)
 add_subdirectory(man)
+add_subdirectory(bench)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/probe-tools)
 
 include(CTest)

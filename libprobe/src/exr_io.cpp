@@ -80,7 +80,7 @@ std::string format_number(double v) {
 
 // Copies the attributes our tools understand into meta.
 void read_attributes(const Imf::Header& h, ImageMeta* meta) {
-  if (const auto* a = h.findTypedAttribute<Imf::EnvmapAttribute>("envMap"))
+  if (const auto* a = h.findTypedAttribute<Imf::EnvmapAttribute>("envmap"))
     meta->layout = a->value() == Imf::ENVMAP_CUBE ? "cube" : "latlong";
   if (const auto* a = h.findTypedAttribute<Imf::StringAttribute>("probe:layout"))
     meta->layout = a->value();

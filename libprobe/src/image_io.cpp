@@ -208,6 +208,9 @@ AtomicOutput::AtomicOutput(std::string target) : target_(std::move(target)) {
     dir = t && *t ? t : "/tmp";
     ext = ".exr";
   } else {
+    struct stat st {};
+    if (::stat(target_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+      throw IoError(kExitCantCreate, target_, "cannot create output: it is a directory");
     dir = directory_of(target_);
     const std::string e = extension_of(target_);
     ext = e.empty() ? "" : "." + e;

@@ -46,8 +46,11 @@ std::array<double, 3> probe_luminance_weights(const ImageMeta& meta,
   auto say = [&](const std::string& s) {
     if (source) *source = s;
   };
+  // Why: photometric luminance is the un-adapted Y of the space's own primaries; OCIO's route
+  // to XYZ-D65 adds a chromatic adaptation for non-D65 spaces such as ACEScg (colorspace.h).
   if (colorspace) {
     say("--colorspace " + *colorspace);
+    if (auto c = chromaticities_of(*colorspace)) return luminance_weights(*c);
     return luminance_weights(*colorspace);
   }
   if (meta.chromaticities) {
@@ -56,6 +59,7 @@ std::array<double, 3> probe_luminance_weights(const ImageMeta& meta,
   }
   if (meta.colorspace) {
     say("file colorspace " + *meta.colorspace);
+    if (auto c = chromaticities_of(*meta.colorspace)) return luminance_weights(*c);
     return luminance_weights(*meta.colorspace);
   }
   say("default lin_rec709");

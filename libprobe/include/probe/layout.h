@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace probe {
 
@@ -21,10 +22,26 @@ std::string_view layout_name(LayoutKind kind);
 // Throws UsageError naming the accepted values.
 LayoutKind parse_layout(std::string_view name);
 // From the image size and, when present, the EXR envmap attribute ("latlong" or "cube") or our
-// probe:layout attribute. Returns nothing when the size does not decide it.
+// probe:layout attribute; a recognised attribute wins over the size. Returns nothing when the
+// size does not decide it: in particular W = H, which is either a mirror ball or an angular map
+// (callers ask for --layout), and sizes that do not divide exactly.
 std::optional<LayoutKind> detect_layout(int width, int height,
                                         const std::optional<std::string>& attribute);
 
+// Geometry of one layout at one size. Immutable and cheap to copy except for lat-long, which
+// keeps three per-row tables (3 × height doubles). Safe to share between threads.
+//
+// Per-layout conventions, (u, v) ∈ [−1, 1]² being the image square with v up:
+//   latlong      column centre φ = 360°((i+½)/W − ½), row centre e = 90° − 180°(j+½)/H.
+//   mirrorball   θ from −Z = 2 asin r, d = (sin θ u/r, sin θ v/r, −cos θ): centre −Z, rim +Z,
+//                +X right of centre (HDRShop; a raw photograph of a ball is this image flipped
+//                left-right, see layout_disc.cpp).
+//   angular      the same with θ = π r (Debevec light probe).
+//   cube-*       gnomonic faces, pixel edges on the face edges (a face of F pixels spans
+//                [−1, 1] exactly). Crosses are unfolded around the front face (−Z), seen from
+//                inside; the vertical cross stores the back face upside down. The strip is
+//                OpenEXR's envmap=cube (+X, −X, +Y, −Y, +Z, −Z of OpenEXR's frame, which is ours
+//                turned 180° about +Y), but see layout_cube.cpp for its pixel-centre convention.
 class Layout {
  public:
   // Throws DataError (with an empty path; callers add it) when width × height cannot hold the
@@ -38,9 +55,12 @@ class Layout {
   int face_size() const { return face_; }
 
   // Unit direction seen at continuous image point (x, y) (pixel units, origin at the top-left
-  // corner). Returns false outside the layout's domain (mirror-ball corners, unused cross cells).
+  // corner). Returns false outside the layout's domain (outside [0, W] × [0, H], mirror-ball
+  // corners, unused cross cells).
   bool direction(double x, double y, Vec3* d) const;
-  // Continuous image point at which direction d (need not be unit) is seen. Always succeeds.
+  // Continuous image point at which direction d (need not be unit; must be non-zero) is seen,
+  // in [0, W] × [0, H]. Always succeeds. Seams (lat-long φ = 180°, cube edges, the disc rim
+  // which is the single direction +Z) give one of the valid points.
   void image_point(const Vec3& d, double* x, double* y) const;
 
   // Exact solid angle (sr) of pixel (i, j) ∩ domain; 0 for masked pixels.
@@ -49,10 +69,15 @@ class Layout {
   // upper hemisphere. down_weight is ∫ max(0, −d_y) dΩ (downward-facing normal).
   double up_weight(int i, int j) const;
   double down_weight(int i, int j) const;
+  // The three weights of every pixel of row j (0 ≤ j < height), width() values each, into
+  // caller-provided arrays; any pointer may be null. The fast path for whole-image passes:
+  // lat-long O(W) copies, other layouts share work between neighbouring pixels.
+  void row_weights(int j, double* omega, double* up, double* down) const;
   // True when the pixel has a non-zero solid angle.
-  bool valid(int i, int j) const { return solid_angle(i, j) > 0.0; }
+  bool valid(int i, int j) const;
 
-  // Sum of solid_angle over all pixels: 4π for every layout (to rounding).
+  // Sum of solid_angle over all pixels: 4π for every layout (to rounding). O(H) for lat-long,
+  // O(W × H) otherwise.
   double total_solid_angle() const;
 
  private:
@@ -60,6 +85,10 @@ class Layout {
   int width_;
   int height_;
   int face_ = 0;
+  // Lat-long only: the exact band weights of each row (sr).
+  std::vector<double> band_omega_;
+  std::vector<double> band_up_;
+  std::vector<double> band_down_;
 };
 
 // Size of a layout holding about the same angular resolution as a lat-long map of width

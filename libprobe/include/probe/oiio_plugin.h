@@ -14,20 +14,38 @@ namespace probe {
 class FormatPlugin {
  public:
   virtual ~FormatPlugin() = default;
-  // Opens any format OIIO reads (TIFF, PNG, JPEG, ...). subimage < 0: the first. meta.pixel_type
-  // says the stored type ("uint8", "uint16", "half", "float") so callers can refuse LDR input.
+  // Opens any format OIIO reads (TIFF, PNG, JPEG, ...): subimage (< 0: the first) at its top
+  // MIP level, values converted to float as OIIO normalises them (uint8 v → v/255, no sRGB
+  // decoding). meta.pixel_type says the stored type ("uint8", "uint16", "half", "float") so
+  // callers can refuse LDR input; meta.format is OIIO's format name ("tiff", "png").
+  // Channels: named R, G, B if present; else 1 = grey (source_channels 1), 3 = RGB, 4 = RGB +
+  // ignored alpha (alpha_ignored). Throws IoError(66) missing/unreadable, DataError(65) not
+  // decodable / other channel counts / corrupt rows (from read_rows), UsageError no such subimage.
   virtual std::unique_ptr<RowSource> open(const std::string& path, int subimage) = 0;
-  // Writes img as scene-linear float (or half where the format has it and opt.half) to path, the
-  // format chosen by its extension; metadata per DESIGN §5 where the format can carry it.
+  // Writes img as scene-linear float (half only for OpenEXR with opt.half) to exactly path, the
+  // format chosen by its extension; metadata per DESIGN §5 where the format can carry it (TIFF:
+  // as JSON in ImageDescription). Throws UsageError for an unknown extension or a format without
+  // float pixels, IoError(73) cannot create, IoError(74) write failure.
   virtual void write(const std::string& path, const Image& img, const WriteOptions& opt) = 0;
-  // Writes an 8-bit RGB image (display-referred, already transformed) as PNG/JPEG/... by extension.
+  // Writes an 8-bit RGB image (display-referred, already transformed; width × height × 3 bytes,
+  // row 0 at the top) as PNG/JPEG (quality 90)/... by extension, to exactly path. Errors as write.
   virtual void write_8bit(const std::string& path, int width, int height,
                           const std::uint8_t* rgb) = 0;
 };
 
-// The plugin, loaded on first use (build tree, then PROBE_PLUGINDIR, then $PROBE_PLUGIN_DIR).
-// Throws IoError(kExitInternal) naming what failed to load.
+// The plugin, loaded once on first use (thread-safe) from the first of these directories that
+// holds a loadable libprobe-oiio.so:
+//   1. $PROBE_PLUGIN_DIR, if set;
+//   2. the build tree's libprobe/oiio, when the running executable lives in that build tree;
+//   3. the plugin directory relative to the executable (<exe dir>/../lib/<multiarch>/probe-tools),
+//      so a relocated installation uses its own plugin;
+//   4. the configured install directory (PROBE_PLUGINDIR);
+//   5. the build tree, for an executable outside it.
+// Throws IoError(kExitInternal) listing each directory tried and why it failed.
 FormatPlugin& format_plugin();
+
+// The plugin's file name, as the loader looks for it.
+inline constexpr const char* kFormatPluginFile = "libprobe-oiio.so";
 
 }  // namespace probe
 

@@ -1,0 +1,3 @@
+# Benchmarks (not tests): see bench/README.md and bench/run.sh.
+add_executable(probe_pass probe_pass.cpp)
+target_link_libraries(probe_pass PRIVATE probe)

@@ -1,0 +1,44 @@
+// Benchmark driver: opens a probe with libprobe's readers and makes one streaming photometry
+// pass over it (what probe-range does), printing wall time and peak RSS. Not a test.
+#include "probe/error.h"
+#include "probe/exr_io.h"
+#include "probe/image_io.h"
+#include "probe/photometry.h"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: probe_pass FILE\n");
+    return 64;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    probe::set_exr_threads(0);
+    auto src = probe::open_image(argv[1], probe::ReadOptions{});
+    const probe::Layout layout(probe::LayoutKind::kLatLong, src->width(), src->height());
+    probe::PhotometryPass pass(layout, {0.2126729, 0.7151522, 0.0721750});
+    const int w = src->width();
+    const int strip = src->preferred_strip();
+    std::vector<float> r(static_cast<std::size_t>(w) * strip), g(r.size()), b(r.size());
+    while (src->next_row() < src->height()) {
+      const int y0 = src->next_row();
+      const int n = std::min(strip, src->height() - y0);
+      src->read_rows(n, r.data(), g.data(), b.data());
+      pass.add_rows(y0, n, r.data(), g.data(), b.data());
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    std::printf("%s\t%dx%d\t%.3f s\t%ld MB\tE_h=%.6g\n", argv[1], w, src->height(), s,
+                ru.ru_maxrss / 1024, pass.horizontal_up() * 179.0);
+  } catch (const probe::Error& e) {
+    std::fprintf(stderr, "probe_pass: %s\n", e.what());
+    return e.exit_code();
+  }
+  return 0;
+}

@@ -1,0 +1,95 @@
+// Dynamic range, luminance statistics and capture-defect detection of a probe (the paper's §3),
+// in one streaming pass. Luminance is accumulated in pixel units and scaled to cd/m² at the end,
+// so nits-per-unit calibration (which needs the same pass) costs no second read.
+#pragma once
+
+#include "probe/image_io.h"
+#include "probe/layout.h"
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace probe {
+
+// Solid-angle-weighted luminance statistics of a region, in cd/m².
+struct LuminanceStats {
+  double min = 0, max = 0, mean = 0;
+  double min_positive = 0;         // smallest luminance above 0 (0 when none)
+  double dynamic_range_floor1 = 1; // max(max, 1) / max(min, 1): the paper's definition
+  double dynamic_range = 0;        // max / min_positive, unfloored (0 when no positive pixel)
+  // Percentiles by solid angle, at kPercentiles.
+  std::array<double, 5> percentiles{};
+  double solid_angle_sr = 0;
+};
+inline constexpr std::array<double, 5> kPercentiles{0.01, 1.0, 50.0, 99.0, 99.99};
+
+// What the pixels say about clipping and other capture defects.
+struct DefectReport {
+  double max_channel = 0;          // largest channel value (pixel units)
+  std::uint64_t near_max_pixels = 0;  // pixels whose largest channel is within one half-float step of it
+  bool plateau = false;            // near_max_pixels ≥ the plateau threshold
+  bool neutral_peak = false;       // the brightest pixel has R = G = B (saturated white)
+  std::uint64_t at_half_ceiling = 0;  // channel values ≥ 65504, the half-float maximum
+  std::uint64_t zero_pixels = 0;   // pixels whose three channels are exactly 0
+  bool peak_in_sky = false;        // the brightest pixel lies in the upper hemisphere
+  int peak_x = -1, peak_y = -1;    // where the brightest pixel (by luminance) is
+  double peak_luminance = 0;       // its luminance (pixel units)
+  bool clipped() const { return plateau || neutral_peak || at_half_ceiling > 0; }
+};
+
+struct RangeResult {
+  LuminanceStats whole, sky;
+  double horizontal_illuminance_lux = 0;  // upper hemisphere on an upward normal
+  double downward_illuminance_lux = 0;    // lower hemisphere on a downward normal
+  DefectReport defects;
+};
+
+class RangeAnalysis {
+ public:
+  // plateau_pixels: how many pixels within one half-float step of the maximum make a plateau.
+  RangeAnalysis(const Layout& layout, const std::array<double, 3>& weights, int plateau_pixels = 4);
+  // Rows y0 … y0+n−1, in order.
+  void add_rows(int y0, int n, const float* r, const float* g, const float* b);
+  // Horizontal illuminance of the upper hemisphere in pixel units (for --calibrate-lux).
+  double horizontal_units() const { return up_; }
+  RangeResult finish(double nits_per_unit) const;
+
+ private:
+  // Log-spaced histogram of luminance weighted by solid angle; each bin keeps its extreme
+  // values so that percentiles falling in a bin of one value are exact.
+  struct Histogram {
+    static constexpr int kBinsPerOctave = 64;
+    static constexpr int kMinExp = -80, kMaxExp = 80;
+    std::vector<double> weight, lo, hi;
+    double zero_weight = 0;
+    Histogram();
+    void add(double l, double omega);
+    double percentile(double p, double total) const;
+  };
+  struct Region {
+    Histogram hist;
+    double min = 1e300, max = 0, min_positive = 1e300, sum_l = 0, sum_omega = 0;
+    void add(double l, double omega);
+    LuminanceStats stats(double k) const;
+  };
+  void note_channel_max(float m);
+
+  const Layout& layout_;
+  std::array<double, 3> w_;
+  int plateau_pixels_;
+  Region whole_, sky_;
+  double up_ = 0, down_ = 0;
+  DefectReport d_;
+  // Exact largest-channel values near the running maximum, with their counts (a few entries:
+  // everything below one half-float step of the maximum is pruned).
+  std::map<float, std::uint64_t> near_max_;
+  bool peak_neutral_ = false;
+};
+
+// The half-float step (one unit in the last place) at magnitude v: 2^(floor(log2 v) − 10).
+double half_step(double v);
+
+}  // namespace probe

@@ -1,0 +1,148 @@
+#include "probe/range.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace probe {
+
+double half_step(double v) {
+  if (!(v > 0.0)) return 0.0;
+  int e = 0;
+  std::frexp(v, &e);  // v = f · 2^e, f in [0.5, 1): floor(log2 v) = e − 1
+  return std::ldexp(1.0, e - 1 - 10);
+}
+
+RangeAnalysis::Histogram::Histogram() {
+  const std::size_t n = static_cast<std::size_t>(kMaxExp - kMinExp) * kBinsPerOctave;
+  weight.assign(n, 0.0);
+  lo.assign(n, 1e300);
+  hi.assign(n, 0.0);
+}
+
+void RangeAnalysis::Histogram::add(double l, double omega) {
+  if (!(l > 0.0)) {
+    zero_weight += omega;
+    return;
+  }
+  const double pos = (std::log2(l) - kMinExp) * kBinsPerOctave;
+  const long n = static_cast<long>(weight.size());
+  const long b = std::clamp(static_cast<long>(std::floor(pos)), 0L, n - 1);
+  weight[b] += omega;
+  lo[b] = std::min(lo[b], l);
+  hi[b] = std::max(hi[b], l);
+}
+
+// Why: exact sorting would need every pixel in memory (1 GB at 16k); a 1/64-octave histogram
+// holds the answer to within 1.1 % in the worst case and exactly whenever the percentile falls in
+// a bin holding one value (uniform and two-level maps, plateaus), which the tests rely on.
+double RangeAnalysis::Histogram::percentile(double p, double total) const {
+  if (total <= 0.0) return 0.0;
+  const double target = p / 100.0 * total;
+  double cum = zero_weight;
+  if (cum >= target && zero_weight > 0.0) return 0.0;
+  for (std::size_t b = 0; b < weight.size(); ++b) {
+    if (weight[b] <= 0.0) continue;
+    if (cum + weight[b] >= target) {
+      if (lo[b] == hi[b]) return lo[b];
+      const double f = std::clamp((target - cum) / weight[b], 0.0, 1.0);
+      return lo[b] * std::pow(hi[b] / lo[b], f);
+    }
+    cum += weight[b];
+  }
+  for (std::size_t b = weight.size(); b-- > 0;)
+    if (weight[b] > 0.0) return hi[b];
+  return 0.0;
+}
+
+void RangeAnalysis::Region::add(double l, double omega) {
+  hist.add(l, omega);
+  min = std::min(min, l);
+  max = std::max(max, l);
+  if (l > 0.0) min_positive = std::min(min_positive, l);
+  sum_l += l * omega;
+  sum_omega += omega;
+}
+
+LuminanceStats RangeAnalysis::Region::stats(double k) const {
+  LuminanceStats s;
+  if (sum_omega <= 0.0) return s;
+  s.min = min * k;
+  s.max = max * k;
+  s.mean = sum_l / sum_omega * k;
+  s.min_positive = min_positive < 1e300 ? min_positive * k : 0.0;
+  // The paper's dynamic range: luminance below 1 cd/m² counts as 1.
+  s.dynamic_range_floor1 = std::max(s.max, 1.0) / std::max(s.min, 1.0);
+  s.dynamic_range = s.min_positive > 0.0 ? s.max / s.min_positive : 0.0;
+  for (std::size_t i = 0; i < kPercentiles.size(); ++i)
+    s.percentiles[i] = hist.percentile(kPercentiles[i], sum_omega) * k;
+  s.solid_angle_sr = sum_omega;
+  return s;
+}
+
+RangeAnalysis::RangeAnalysis(const Layout& layout, const std::array<double, 3>& weights,
+                             int plateau_pixels)
+    : layout_(layout), w_(weights), plateau_pixels_(plateau_pixels) {}
+
+void RangeAnalysis::note_channel_max(float m) {
+  if (m > d_.max_channel) {
+    d_.max_channel = m;
+    const float floor = static_cast<float>(m - half_step(m));
+    near_max_.erase(near_max_.begin(), near_max_.lower_bound(floor));
+  }
+  if (m >= d_.max_channel - half_step(d_.max_channel)) ++near_max_[m];
+}
+
+void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, const float* b) {
+  const int w = layout_.width();
+  std::vector<double> omega(w), up(w), down(w);
+  for (int k = 0; k < n; ++k) {
+    const int j = y0 + k;
+    layout_.row_weights(j, omega.data(), up.data(), down.data());
+    const std::size_t o = static_cast<std::size_t>(k) * w;
+    for (int i = 0; i < w; ++i) {
+      if (omega[i] <= 0.0) continue;
+      const float cr = r[o + i], cg = g[o + i], cb = b[o + i];
+      const double l = w_[0] * cr + w_[1] * cg + w_[2] * cb;
+      const bool sky = up[i] > down[i];  // same rule as PhotometryPass
+      whole_.add(l, omega[i]);
+      if (sky) sky_.add(l, omega[i]);
+      up_ += l * up[i];
+      down_ += l * down[i];
+      const float m = std::max(cr, std::max(cg, cb));
+      if (m >= 65504.0f) d_.at_half_ceiling += (cr >= 65504.0f) + (cg >= 65504.0f) + (cb >= 65504.0f);
+      if (m == 0.0f) ++d_.zero_pixels;
+      if (m >= d_.max_channel - half_step(d_.max_channel) && m > 0.0f) note_channel_max(m);
+      if (l > d_.peak_luminance) {
+        d_.peak_luminance = l;
+        d_.peak_x = i;
+        d_.peak_y = j;
+        d_.peak_in_sky = sky;
+        peak_neutral_ = cr == cg && cg == cb;
+      }
+    }
+  }
+}
+
+RangeResult RangeAnalysis::finish(double k) const {
+  RangeResult res;
+  res.whole = whole_.stats(k);
+  res.sky = sky_.stats(k);
+  res.horizontal_illuminance_lux = up_ * k;
+  res.downward_illuminance_lux = down_ * k;
+  res.defects = d_;
+  const double floor = d_.max_channel - half_step(d_.max_channel);
+  std::uint64_t near = 0;
+  for (const auto& [v, c] : near_max_)
+    if (v >= floor) near += c;
+  res.defects.near_max_pixels = near;
+  res.defects.plateau = near >= static_cast<std::uint64_t>(plateau_pixels_);
+  // Why: a sensor that saturates gives the same code in every channel after white balance, so a
+  // neutral brightest pixel that also holds the largest channel value is the mark of clipping.
+  const float peak_max = static_cast<float>(d_.max_channel);
+  res.defects.neutral_peak = peak_neutral_ && d_.peak_luminance > 0.0 &&
+                             std::fabs(d_.peak_luminance / (w_[0] + w_[1] + w_[2]) - peak_max) <=
+                                 half_step(peak_max);
+  return res;
+}
+
+}  // namespace probe

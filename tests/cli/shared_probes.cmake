@@ -1,0 +1,20 @@
+# The real probes in ../shared/probes (foundation issue): every one reads and converts, and the
+# OpenEXR sample pairs give the same horizontal illuminance in either layout.
+file(GLOB SHARED_PROBES ${SHARED}/probes/*.hdr ${SHARED}/probes/*.exr)
+foreach(p ${SHARED_PROBES})
+  get_filename_component(n ${p} NAME_WE)
+  # The OpenEXR samples are RGBA: the one warning allowed is the ignored alpha.
+  cli_test(shared.${n} RC 0 CMD "probe-convert ${p} --to latlong --width 256 -o x.exr --json 2>&1"
+    STDOUT "^(probe-convert: warning: [^\n]*alpha channel ignored\n)?{\"input\".*\"output_layout\":\"latlong\"[^\n]*\n$")
+endforeach()
+
+# Why 1 %: the issue's bound; the cube and lat-long files are resamplings of one capture.
+foreach(pair Kerner Stage)
+  set(cube ${SHARED}/probes/openexr-images_${pair}EnvCube.exr)
+  set(ll ${SHARED}/probes/openexr-images_${pair}EnvLatLong.exr)
+  if(EXISTS ${cube} AND EXISTS ${ll})
+    cli_test(shared.${pair}-cube-vs-latlong RC 0
+      CMD "probe-convert -q ${cube} --json -o c.exr > c.json && probe-convert -q ${ll} --json -o l.exr > l.json"
+      CHECK "a=$(sed 's/.*horizontal_illuminance_lux_in.:\\([0-9.e+-]*\\).*/\\1/' c.json); b=$(sed 's/.*horizontal_illuminance_lux_in.:\\([0-9.e+-]*\\).*/\\1/' l.json); echo $a $b; awk -v a=$a -v b=$b 'BEGIN{d=(b-a)/a; if (d<0) d=-d; exit !(d < 0.01)}'")
+  endif()
+endforeach()

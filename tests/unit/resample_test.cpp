@@ -1,0 +1,408 @@
+#include "probe/resample.h"
+
+#include "probe/error.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+namespace probe {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+using Sky = std::function<double(const Vec3&)>;
+
+Vec3 from_angles(double azimuth_deg, double elevation_deg) {
+  const double p = azimuth_deg * kDeg, e = elevation_deg * kDeg;
+  return Vec3(std::sin(p) * std::cos(e), std::sin(e), -std::cos(p) * std::cos(e));
+}
+
+double azimuth_deg(const Vec3& d) { return std::atan2(d.x, -d.z) / kDeg; }
+double elevation_deg(const Vec3& d) { return std::asin(d.y / d.length()) / kDeg; }
+
+// CIE overcast-like luminance above the horizon, continuous with a uniform ground below.
+double overcast(const Vec3& d) { return 1.0 + 2.0 * std::max(d.y, 0.0); }
+
+// Clear-sky-like: CIE clear-sky indicatrix (circumsolar peak) × gradation, uniform ground.
+Sky clear_sky(const Vec3& sun) {
+  return [sun](const Vec3& d) {
+    if (d.y <= 0.0) return 1.0;
+    const double gamma = std::acos(std::clamp(d.dot(sun), -1.0, 1.0));
+    const double c = std::cos(gamma);
+    return (0.91 + 10.0 * std::exp(-3.0 * gamma) + 0.45 * c * c) * (1.0 - std::exp(-0.32 / d.y));
+  };
+}
+
+// A direction inside pixel (i, j)'s part of the domain (its centre when there), for filling
+// partial rim pixels; false for masked pixels.
+bool pixel_direction(const Layout& layout, int i, int j, Vec3* d) {
+  if (!layout.valid(i, j)) return false;
+  if (layout.direction(i + 0.5, j + 0.5, d)) return true;
+  for (int b = 0; b < 8; ++b)
+    for (int a = 0; a < 8; ++a)
+      if (layout.direction(i + (a + 0.5) / 8, j + (b + 0.5) / 8, d)) return true;
+  return false;
+}
+
+// An image whose channel c is skies[c] at each pixel's centre direction; masked pixels 0.
+Image render(const Layout& layout, const std::array<Sky, 3>& skies) {
+  Image img(layout.width(), layout.height());
+  for (int j = 0; j < layout.height(); ++j)
+    for (int i = 0; i < layout.width(); ++i) {
+      Vec3 d;
+      if (!pixel_direction(layout, i, j, &d)) continue;
+      for (int c = 0; c < 3; ++c) img.at(c, i, j) = static_cast<float>(skies[c](d));
+    }
+  return img;
+}
+
+// Σ weight · L of channel c, with weight = Ω (energy) or up_weight (horizontal illuminance).
+double integral(const Image& img, const Layout& layout, int c, bool up = false) {
+  std::vector<double> w(layout.width());
+  double sum = 0.0;
+  for (int j = 0; j < layout.height(); ++j) {
+    layout.row_weights(j, up ? nullptr : w.data(), up ? w.data() : nullptr, nullptr);
+    for (int i = 0; i < layout.width(); ++i) sum += w[i] * img.at(c, i, j);
+  }
+  return sum;
+}
+
+// Σ L·Ω of channel c over the pixels whose centre lies within radius_deg of axis.
+double cone_energy(const Image& img, const Layout& layout, int c, const Vec3& axis,
+                   double radius_deg) {
+  const double cos_r = std::cos(radius_deg * kDeg);
+  double sum = 0.0;
+  for (int j = 0; j < layout.height(); ++j)
+    for (int i = 0; i < layout.width(); ++i) {
+      Vec3 d;
+      if (layout.direction(i + 0.5, j + 0.5, &d) && d.dot(axis) >= cos_r)
+        sum += layout.solid_angle(i, j) * img.at(c, i, j);
+    }
+  return sum;
+}
+
+// Energy of a sun drawn into channel `with` over the sky of channel `without`: the cone's
+// energy minus the sky background's.
+double sun_energy(const Image& img, const Layout& layout, int with, int without,
+                  const Vec3& sun, double radius_deg) {
+  return cone_energy(img, layout, with, sun, radius_deg) -
+         cone_energy(img, layout, without, sun, radius_deg);
+}
+
+// Adds energy (L·sr) to the pixel of channel c that sees direction d.
+void add_sun_pixel(Image* img, const Layout& layout, int c, const Vec3& d, double energy) {
+  double x, y;
+  layout.image_point(d, &x, &y);
+  const int i = std::min(static_cast<int>(x), layout.width() - 1);
+  const int j = std::min(static_cast<int>(y), layout.height() - 1);
+  img->at(c, i, j) += static_cast<float>(energy / layout.solid_angle(i, j));
+}
+
+// Adds a disc of angular diameter diameter_deg and radiance l to channel c, each pixel weighted
+// by its coverage (8 × 8 sub-samples).
+void add_sun_disc(Image* img, const Layout& layout, int c, const Vec3& sun, double diameter_deg,
+                  double l) {
+  const double cos_r = std::cos(0.5 * diameter_deg * kDeg);
+  for (int j = 0; j < layout.height(); ++j)
+    for (int i = 0; i < layout.width(); ++i) {
+      Vec3 d;
+      if (!layout.direction(i + 0.5, j + 0.5, &d) || d.dot(sun) < std::cos(diameter_deg * kDeg))
+        continue;
+      int inside = 0;
+      for (int b = 0; b < 8; ++b)
+        for (int a = 0; a < 8; ++a)
+          inside += layout.direction(i + (a + 0.5) / 8, j + (b + 0.5) / 8, &d) &&
+                    d.dot(sun) >= cos_r;
+      img->at(c, i, j) += static_cast<float>(l * inside / 64.0);
+    }
+}
+
+double relative(double got, double want) { return std::abs(got - want) / std::abs(want); }
+
+void print_measure(const char* what, double value) { std::printf("  [measure] %s: %.3g\n", what, value); }
+
+// Relative energy change of each channel.
+void expect_energy_kept(const Image& in, const Layout& lin, const Image& out, const Layout& lout,
+                        double tolerance) {
+  for (int c = 0; c < 3; ++c) {
+    const double want = integral(in, lin, c);
+    EXPECT_LE(relative(integral(out, lout, c), want), tolerance) << "channel " << c;
+  }
+}
+
+const std::array<LayoutKind, 6> kAllKinds{LayoutKind::kLatLong,    LayoutKind::kMirrorBall,
+                                          LayoutKind::kAngular,    LayoutKind::kCubeVCross,
+                                          LayoutKind::kCubeHCross, LayoutKind::kCubeStrip};
+
+Layout sized(LayoutKind kind, int latlong_width) {
+  int w, h;
+  default_size(kind, latlong_width, &w, &h);
+  return Layout(kind, w, h);
+}
+
+// ---- rotations ----
+
+TEST(ResampleRotation, AboutUpShowsInputAzimuthPlusDegrees) {
+  // A bright pixel at input azimuth +30° must appear at output azimuth 0.
+  const Layout layout(LayoutKind::kLatLong, 512, 256);
+  Image in(512, 256);
+  const Vec3 spot = from_angles(30.0, 10.0);
+  add_sun_pixel(&in, layout, 0, spot, 1.0);
+  ResampleOptions opt;
+  opt.rotation = rotation_about_up(30.0);
+  const Image out = resample(in, layout, layout, opt);
+  Vec3 centroid(0.0, 0.0, 0.0);
+  for (int j = 0; j < 256; ++j)
+    for (int i = 0; i < 512; ++i) {
+      Vec3 d;
+      layout.direction(i + 0.5, j + 0.5, &d);
+      centroid += d * (out.at(0, i, j) * layout.solid_angle(i, j));
+    }
+  double x, y;
+  layout.image_point(spot, &x, &y);
+  // The input pixel's centre is within half a pixel (0.35°) of the spot.
+  const double pixel_deg = 360.0 / 512;
+  EXPECT_NEAR(azimuth_deg(centroid), 0.0, pixel_deg);
+  EXPECT_NEAR(elevation_deg(centroid), 10.0, pixel_deg);
+}
+
+TEST(ResampleRotation, MatchesTheDesignFormula) {
+  // d_in(φ + deg, e) = R · d_out(φ, e) for the DESIGN §3 direction formula.
+  const Mat3 r = rotation_about_up(47.0);
+  for (double phi : {-170.0, -30.0, 0.0, 65.0}) {
+    const Vec3 out = from_angles(phi, 20.0);
+    const Vec3 in(r[0][0] * out.x + r[0][1] * out.y + r[0][2] * out.z,
+                  r[1][0] * out.x + r[1][1] * out.y + r[1][2] * out.z,
+                  r[2][0] * out.x + r[2][1] * out.y + r[2][2] * out.z);
+    EXPECT_LT((in - from_angles(phi + 47.0, 20.0)).length(), 1e-12);
+  }
+}
+
+TEST(ResampleRotation, EulerConventions) {
+  auto apply = [](const Mat3& r, const Vec3& v) {
+    return Vec3(r[0][0] * v.x + r[0][1] * v.y + r[0][2] * v.z,
+                r[1][0] * v.x + r[1][1] * v.y + r[1][2] * v.z,
+                r[2][0] * v.x + r[2][1] * v.y + r[2][2] * v.z);
+  };
+  // Yaw alone is rotation_about_up.
+  const Mat3 yaw = rotation_from_euler(33.0, 0.0, 0.0), up = rotation_about_up(33.0);
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(yaw[i][k], up[i][k], 1e-15);
+  // Pitch: the output's centre (−Z) shows the input 12° above the horizon.
+  EXPECT_LT((apply(rotation_from_euler(0, 12, 0), Vec3(0, 0, -1)) - from_angles(0, 12)).length(),
+            1e-12);
+  // Roll: the output's zenith shows the input's zenith tilted towards +X.
+  const double s = std::sin(8 * kDeg), c = std::cos(8 * kDeg);
+  EXPECT_LT((apply(rotation_from_euler(0, 0, 8), Vec3(0, 1, 0)) - Vec3(s, c, 0)).length(), 1e-12);
+  // Composition: roll in the output frame first, yaw last.
+  const Mat3 all = rotation_from_euler(33, 12, 8);
+  const Vec3 v(0.3, -0.5, 0.81);
+  const Vec3 chained = apply(rotation_from_euler(33, 0, 0),
+                             apply(rotation_from_euler(0, 12, 0),
+                                   apply(rotation_from_euler(0, 0, 8), v)));
+  EXPECT_LT((apply(all, v) - chained).length(), 1e-12);
+}
+
+TEST(ResampleRotation, PreservesEnergyAndMovesTheSky) {
+  const Layout layout(LayoutKind::kLatLong, 512, 256);
+  const Vec3 sun = from_angles(40.0, 30.0);
+  Image in = render(layout, {overcast, clear_sky(sun), [](const Vec3& d) { return 2.0 + d.x; }});
+  add_sun_pixel(&in, layout, 0, sun, 0.5);
+  ResampleOptions opt;
+  opt.rotation = rotation_from_euler(25.0, 10.0, -5.0);
+  const Image out = resample(in, layout, layout, opt);
+  // Renormalised: exact to float rounding of the sums (1e-6).
+  expect_energy_kept(in, layout, out, layout, 1e-6);
+  // Channel 2 is linear in d, so its rotated version is known everywhere: out(d) = in(R·d).
+  double worst = 0.0;
+  for (int j = 0; j < 256; ++j)
+    for (int i = 0; i < 512; ++i) {
+      Vec3 d;
+      layout.direction(i + 0.5, j + 0.5, &d);
+      const Mat3& r = opt.rotation;
+      const double want = 2.0 + r[0][0] * d.x + r[0][1] * d.y + r[0][2] * d.z;
+      worst = std::max(worst, std::abs(out.at(2, i, j) - want));
+    }
+  print_measure("rotation: worst |L - L_exact| of 2 + x (512x256)", worst);
+  // A box footprint one pixel wide shifts a linear function's average by at most its slope ×
+  // half a pixel's curvature term; 1e-3 of a value near 2 is well below any visible error.
+  EXPECT_LT(worst, 2e-3);
+}
+
+// ---- conversions ----
+
+TEST(Resample, UniformStaysUniformThroughEveryConversion) {
+  const Sky one = [](const Vec3&) { return 1.0; };
+  for (LayoutKind from : kAllKinds)
+    for (LayoutKind to : kAllKinds) {
+      const Layout lin = sized(from, 128), lout = sized(to, 96);
+      Image in = render(lin, {one, one, one});
+      for (int c = 0; c < 3; ++c)
+        for (std::size_t k = 0; k < in.pixel_count(); ++k) in.plane(c)[k] *= 1.0f + c;
+      const Image out = resample(in, lin, lout);
+      double worst = 0.0;
+      int bad_masked = 0;
+      for (int j = 0; j < lout.height(); ++j)
+        for (int i = 0; i < lout.width(); ++i)
+          for (int c = 0; c < 3; ++c) {
+            if (lout.valid(i, j))
+              worst = std::max(worst, std::abs(out.at(c, i, j) / (1.0 + c) - 1.0));
+            else
+              bad_masked += out.at(c, i, j) != 0.0f;
+          }
+      // Float accumulation of ~100 terms per pixel: relative rounding ≤ 1e-5.
+      EXPECT_LT(worst, 1e-5) << layout_name(from) << " -> " << layout_name(to);
+      EXPECT_EQ(bad_masked, 0) << layout_name(from) << " -> " << layout_name(to);
+    }
+}
+
+TEST(Resample, IdentityIsACopy) {
+  // Box footprints of an identity tile each pixel exactly, so even a one-pixel sun stays put.
+  const Layout layout(LayoutKind::kLatLong, 256, 128);
+  const Vec3 sun = from_angles(-60.0, 20.0);
+  Image in = render(layout, {overcast, clear_sky(sun), [](const Vec3& d) { return 1 + d.z; }});
+  add_sun_pixel(&in, layout, 0, sun, 1.0);
+  const Image out = resample(in, layout, layout);
+  double worst = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t k = 0; k < in.pixel_count(); ++k)
+      worst = std::max(worst, std::abs(out.plane(c)[k] / in.plane(c)[k] - 1.0));
+  print_measure("identity: worst relative pixel change", worst);
+  // Float rounding of the accumulation and of the renormalisation factor.
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(Resample, MetadataFollowsTheInput) {
+  const Layout lin(LayoutKind::kLatLong, 64, 32), lout = sized(LayoutKind::kCubeVCross, 64);
+  Image in(64, 32);
+  in.meta.format = "openexr";
+  in.meta.layout = "latlong";
+  in.meta.orientation_deg = 12.5;
+  in.meta.nits_per_unit = 179.0;
+  in.meta.extra["capDate"] = "2024:06:01 12:00:00";
+  const Image out = resample(in, lin, lout);
+  EXPECT_EQ(out.width(), lout.width());
+  EXPECT_EQ(out.height(), lout.height());
+  EXPECT_EQ(out.meta.layout, std::optional<std::string>("cube-vcross"));
+  EXPECT_EQ(out.meta.orientation_deg, std::optional<double>(12.5));
+  EXPECT_EQ(out.meta.nits_per_unit, std::optional<double>(179.0));
+  EXPECT_EQ(out.meta.extra.at("capDate"), "2024:06:01 12:00:00");
+  EXPECT_EQ(out.meta.format, "openexr");
+}
+
+TEST(Resample, RejectsAnImageOfAnotherSize) {
+  const Layout layout(LayoutKind::kLatLong, 64, 32);
+  EXPECT_THROW(resample(Image(32, 16), layout, layout), UsageError);
+}
+
+TEST(Resample, ThreadCountDoesNotChangeTheResult) {
+  const Layout lin(LayoutKind::kLatLong, 256, 128), lout = sized(LayoutKind::kCubeHCross, 256);
+  const Vec3 sun = from_angles(10, 45);
+  Image in = render(lin, {overcast, clear_sky(sun), overcast});
+  add_sun_pixel(&in, lin, 0, sun, 1.0);
+  ResampleOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const Image a = resample(in, lin, lout, one), b = resample(in, lin, lout, three);
+  double worst = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t k = 0; k < a.pixel_count(); ++k)
+      worst = std::max(worst, std::abs(a.plane(c)[k] - b.plane(c)[k]) /
+                                  std::max(1e-3, std::abs(double{a.plane(c)[k]})));
+  // Only the order of float additions differs.
+  EXPECT_LT(worst, 1e-5);
+}
+
+// ---- sub-pixel suns ----
+
+TEST(ResampleSun, SubPixelSunSurvives8192To512) {
+  // Channel 0: overcast sky + a one-pixel sun; 1: the sky alone; 2: sky + a 0.53° disc.
+  const Layout lin(LayoutKind::kLatLong, 8192, 4096), lout(LayoutKind::kLatLong, 512, 256);
+  Image in = render(lin, {overcast, overcast, overcast});
+  // Why 5 % of the sky's 3π: a sun that dominated the total would be rescued by the global
+  // renormalisation; this one must be kept by the local conservation itself.
+  const double sky = integral(in, lin, 1), e_sun = 0.05 * sky;
+  const Vec3 pixel_sun = from_angles(23.7, 37.3), disc_sun = from_angles(-61.2, 18.9);
+  add_sun_pixel(&in, lin, 0, pixel_sun, e_sun);
+  add_sun_disc(&in, lin, 2, disc_sun, 0.53, 1.0);
+  const double disc_in = sun_energy(in, lin, 2, 1, disc_sun, 1.0);
+  const Image out = resample(in, lin, lout);
+  // Cone of 3 output pixel widths (3 × 0.70°).
+  const double cone = 3 * 360.0 / 512;
+  const double pixel_err = relative(sun_energy(out, lout, 0, 1, pixel_sun, cone), e_sun);
+  const double disc_err = relative(sun_energy(out, lout, 2, 1, disc_sun, cone), disc_in);
+  print_measure("8192->512 pixel sun energy error", pixel_err);
+  print_measure("8192->512 disc sun energy error", disc_err);
+  EXPECT_LT(pixel_err, 0.005);  // acceptance criterion
+  EXPECT_LT(disc_err, 0.005);
+  expect_energy_kept(in, lin, out, lout, 1e-6);
+}
+
+// A lat-long with an overcast sky and several one-pixel suns (channel 0), the sky alone (1), and
+// a clear-sky-like function (2), sent through `via` and back.
+struct RoundTrip {
+  double worst_sun = 0.0;
+  double illuminance_overcast = 0.0;
+  double illuminance_clear = 0.0;
+};
+
+RoundTrip round_trip(LayoutKind via, int width, const std::vector<Vec3>& suns) {
+  const Layout ll(LayoutKind::kLatLong, width, width / 2), mid = sized(via, width);
+  const Vec3 clear_sun = from_angles(15.0, 40.0);
+  Image in = render(ll, {overcast, overcast, clear_sky(clear_sun)});
+  const double e_sun = 0.02 * integral(in, ll, 1);
+  for (const Vec3& s : suns) add_sun_pixel(&in, ll, 0, s, e_sun);
+  const Image back = resample(resample(in, ll, mid), mid, ll);
+  RoundTrip r;
+  const double cone = 3 * 360.0 / width;
+  for (const Vec3& s : suns)
+    r.worst_sun = std::max(r.worst_sun, relative(sun_energy(back, ll, 0, 1, s, cone), e_sun));
+  r.illuminance_overcast = relative(integral(back, ll, 1, true), integral(in, ll, 1, true));
+  r.illuminance_clear = relative(integral(back, ll, 2, true), integral(in, ll, 2, true));
+  return r;
+}
+
+// Suns spread over directions and so over sub-pixel phases, away from each other.
+std::vector<Vec3> test_suns() {
+  std::vector<Vec3> s;
+  for (int k = 0; k < 12; ++k) s.push_back(from_angles(-165.0 + 29.3 * k, -50.0 + 9.7 * k));
+  return s;
+}
+
+TEST(ResampleSun, CubeRoundTripsKeepSunAndIlluminance) {
+  for (LayoutKind via : {LayoutKind::kCubeVCross, LayoutKind::kCubeHCross, LayoutKind::kCubeStrip}) {
+    const RoundTrip r = round_trip(via, 1024, test_suns());
+    std::printf("  [measure] %s round trip: sun %.3g, overcast E_h %.3g, clear E_h %.3g\n",
+                std::string(layout_name(via)).c_str(), r.worst_sun, r.illuminance_overcast,
+                r.illuminance_clear);
+    EXPECT_LT(r.worst_sun, 0.005) << layout_name(via);  // acceptance criteria
+    EXPECT_LT(r.illuminance_overcast, 0.005) << layout_name(via);
+    EXPECT_LT(r.illuminance_clear, 0.005) << layout_name(via);
+  }
+}
+
+TEST(ResampleSun, MirrorBallRoundTripKeepsSunAndIlluminance) {
+  // Suns in the ball's well-resolved front half (the ball's rim is +Z, behind the camera).
+  std::vector<Vec3> suns;
+  for (const Vec3& s : test_suns())
+    if (s.z < -0.3) suns.push_back(s);
+  for (LayoutKind via : {LayoutKind::kMirrorBall, LayoutKind::kAngular}) {
+    const RoundTrip r = round_trip(via, 1024, suns);
+    std::printf("  [measure] %s round trip: sun %.3g, overcast E_h %.3g, clear E_h %.3g\n",
+                std::string(layout_name(via)).c_str(), r.worst_sun, r.illuminance_overcast,
+                r.illuminance_clear);
+    EXPECT_LT(r.worst_sun, 0.005) << layout_name(via);
+    EXPECT_LT(r.illuminance_overcast, 0.005) << layout_name(via);
+    EXPECT_LT(r.illuminance_clear, 0.005) << layout_name(via);
+  }
+}
+
+}  // namespace
+}  // namespace probe
