@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <string>
 
 namespace probe {
@@ -93,7 +92,7 @@ std::string_view size_rule(LayoutKind kind) {
   return "";
 }
 
-bool angular(LayoutKind kind) { return kind == LayoutKind::kAngular; }
+bool is_angular(LayoutKind kind) { return kind == LayoutKind::kAngular; }
 
 }  // namespace
 
@@ -150,7 +149,7 @@ bool Layout::direction(double x, double y, Vec3* d) const {
       return layout_detail::latlong_direction(width_, height_, x, y, d);
     case LayoutKind::kMirrorBall:
     case LayoutKind::kAngular:
-      return layout_detail::disc_direction(angular(kind_), width_, x, y, d);
+      return layout_detail::disc_direction(is_angular(kind_), width_, x, y, d);
     default:
       return layout_detail::cube_direction(kind_, face_, x, y, d);
   }
@@ -163,7 +162,7 @@ void Layout::image_point(const Vec3& d, double* x, double* y) const {
       return;
     case LayoutKind::kMirrorBall:
     case LayoutKind::kAngular:
-      layout_detail::disc_image_point(angular(kind_), width_, d, x, y);
+      layout_detail::disc_image_point(is_angular(kind_), width_, d, x, y);
       return;
     default:
       layout_detail::cube_image_point(kind_, face_, d, x, y);
@@ -175,7 +174,7 @@ namespace {
 
 PixelWeights pixel_weights(const Layout& layout, int face, int i, int j) {
   if (is_disc(layout.kind())) {
-    return layout_detail::disc_weights(angular(layout.kind()), layout.width(), i, j);
+    return layout_detail::disc_weights(is_angular(layout.kind()), layout.width(), i, j);
   }
   return layout_detail::cube_weights(layout.kind(), face, i, j);
 }
@@ -216,7 +215,7 @@ void Layout::row_weights(int j, double* omega, double* up, double* down) const {
     if (up) std::fill(up, up + width_, band_up_[j]);
     if (down) std::fill(down, down + width_, band_down_[j]);
   } else if (is_disc(kind_)) {
-    layout_detail::disc_row_weights(angular(kind_), width_, j, omega, up, down);
+    layout_detail::disc_row_weights(is_angular(kind_), width_, j, omega, up, down);
   } else {
     layout_detail::cube_row_weights(kind_, face_, j, omega, up, down);
   }

@@ -54,7 +54,7 @@ double cap_integral(double u0, double u1, double a) {
 
 Moments ball_upper_moments(double u0, double u1, double v0, double v1) {
   Moments m;
-  const double far_r2 = std::max(u0 * u0, u1 * u1) + v1 * v1 * 0.99;
+  const double far_r2 = std::max(u0 * u0, u1 * u1) + v1 * v1;
   // Why: a rectangle wholly inside the disc has its area exactly, without the cancellation of
   // the clipped formula.
   const double area = far_r2 <= 1.0 ? (u1 - u0) * (v1 - v0)

@@ -784,5 +784,22 @@ TEST(LayoutSky, AnalyticSkiesGiveTheirHorizontalIlluminance) {
   }
 }
 
+// reference/sky-and-sun.md §12.3 tabulates the overcast error of exact band weights with L at
+// pixel centres: a regression check that our lat-long bands are exactly those.
+TEST(LayoutSky, LatLongReproducesTheReferenceTable) {
+  struct Row {
+    int width, height;
+    double overcast_error;
+  };
+  // 1002 × 501 stands in for the table's 1000 × 501 (not 2:1), whose −5.1e-6 it matches.
+  for (const Row& r : {Row{64, 32, -2.3e-4}, Row{256, 128, -1.4e-5}, Row{1024, 512, -9.0e-7},
+                       Row{1002, 501, -5.1e-6}}) {
+    const Layout l(LayoutKind::kLatLong, r.width, r.height);
+    const double error = static_cast<double>(render(l, overcast).up) / (7 * kPi / 9) - 1.0;
+    // The table gives two significant digits.
+    EXPECT_NEAR(error, r.overcast_error, 0.06 * std::abs(r.overcast_error)) << describe(l);
+  }
+}
+
 }  // namespace
 }  // namespace probe

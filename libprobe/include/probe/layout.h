@@ -73,7 +73,9 @@ class Layout {
   // caller-provided arrays; any pointer may be null. The fast path for whole-image passes:
   // lat-long O(W) copies, other layouts share work between neighbouring pixels.
   void row_weights(int j, double* omega, double* up, double* down) const;
-  // True when the pixel has a non-zero solid angle.
+  // True when the pixel has a non-zero solid angle. A valid pixel on the rim of a disc layout
+  // may have its centre outside the disc (direction(i + ½, j + ½) false): take the nearest
+  // point of the domain, or sub-sample.
   bool valid(int i, int j) const;
 
   // Sum of solid_angle over all pixels: 4π for every layout (to rounding). O(H) for lat-long,
