@@ -14,3 +14,4 @@ function(probe_tool name)
 endfunction()
 
 probe_tool(probe-convert)
+probe_tool(probe-range)

@@ -80,16 +80,28 @@ LuminanceStats RangeAnalysis::Region::stats(double k) const {
 }
 
 RangeAnalysis::RangeAnalysis(const Layout& layout, const std::array<double, 3>& weights,
-                             int plateau_pixels)
-    : layout_(layout), w_(weights), plateau_pixels_(plateau_pixels) {}
+                             int plateau_pixels, bool half_source)
+    : layout_(layout), w_(weights), plateau_pixels_(plateau_pixels), half_source_(half_source) {}
 
-void RangeAnalysis::note_channel_max(float m) {
+namespace {
+
+// All three channels within one half-float step of the largest.
+bool neutral(float r, float g, float b, float m) {
+  const double tol = half_step(m);
+  return m - r <= tol && m - g <= tol && m - b <= tol;
+}
+
+}  // namespace
+
+void RangeAnalysis::note_channel_max(float m, bool is_neutral) {
   if (m > d_.max_channel) {
     d_.max_channel = m;
     const float floor = static_cast<float>(m - half_step(m));
     near_max_.erase(near_max_.begin(), near_max_.lower_bound(floor));
   }
-  if (m >= d_.max_channel - half_step(d_.max_channel)) ++near_max_[m];
+  // The map keeps every value near the running maximum (so pruning stays exact as it rises),
+  // counting only the neutral pixels.
+  if (m >= d_.max_channel - half_step(d_.max_channel)) near_max_[m] += is_neutral ? 1 : 0;
 }
 
 void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, const float* b) {
@@ -109,9 +121,10 @@ void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, cons
       up_ += l * up[i];
       down_ += l * down[i];
       const float m = std::max(cr, std::max(cg, cb));
-      if (m >= 65504.0f) d_.at_half_ceiling += (cr >= 65504.0f) + (cg >= 65504.0f) + (cb >= 65504.0f);
+      if (half_source_ && m >= 65504.0f)
+        d_.at_half_ceiling += (cr >= 65504.0f) + (cg >= 65504.0f) + (cb >= 65504.0f);
       if (m == 0.0f) ++d_.zero_pixels;
-      if (m >= d_.max_channel - half_step(d_.max_channel) && m > 0.0f) note_channel_max(m);
+      if (m > 0.0f && m >= d_.max_channel - half_step(d_.max_channel)) note_channel_max(m, neutral(cr, cg, cb, m));
       if (l > d_.peak_luminance) {
         d_.peak_luminance = l;
         d_.peak_x = i;

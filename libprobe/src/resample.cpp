@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 #include <cstdlib>
+#include <cstdio>
 
 namespace probe {
 namespace {
@@ -628,6 +629,7 @@ void splat_all(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_g
         for (const Accumulator& a : acc)
           for (int k = 0; k < 4; ++k) e[k] += a[4 * idx + k];
         Rgb l{0.0, 0.0, 0.0};
+        if (getenv("RS_DUMP")) { static std::mutex mm; std::lock_guard<std::mutex> g(mm); static FILE* f = fopen(getenv("RS_DUMP"), "w"); fprintf(f, "%d %d %.6f\n", i, j, e[3] / out_grid.solid_angle(i, j) - 1); }
         if (e[3] > 0.0) {
           for (int c = 0; c < 3; ++c) l[c] = e[c] / e[3];
         } else if (!gatherer.pixel(i, j, &scratch, &l)) {

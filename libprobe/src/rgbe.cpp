@@ -11,17 +11,18 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -621,24 +622,39 @@ class RgbeSource final : public RowSource {
   }
 
   // Why: run-length decoding is serial, but the conversion to float (about 40 % of the time,
-  // bound by storing 12 bytes a pixel) can follow a row behind on a second core. Worth it only
-  // for strips of many pixels (a thread costs ~50 µs to start).
+  // bound by storing 12 bytes a pixel) can follow on a second core, handed rows in batches of
+  // ~64k pixels so waking it costs little. Only for strips of many pixels (a thread costs
+  // ~50 µs to start).
   bool decode_rows_pipelined(int n, const Strip& out) {
     constexpr std::size_t kMinPixels = std::size_t{1} << 18;
+    constexpr std::size_t kBatchPixels = std::size_t{1} << 16;
     if (std::size_t(n) * width_ < kMinPixels || std::thread::hardware_concurrency() < 2)
       return false;
     const std::size_t row_bytes = 4 * std::size_t(width_);
     strip_.resize(n * row_bytes + kSlack);
-    std::atomic<int> decoded{0};
-    std::atomic<bool> stop{false};
+    std::mutex mutex;
+    std::condition_variable wake;
+    int decoded = 0;  // rows handed over (guarded by mutex)
+    bool stop = false;
     const auto convert_rows = [&] {
+      int ready = 0;
       for (int i = 0; i < n; ++i) {
-        while (decoded.load(std::memory_order_acquire) <= i) {
-          if (stop.load(std::memory_order_acquire)) return;
-          std::this_thread::yield();
+        if (i == ready) {
+          std::unique_lock<std::mutex> lock(mutex);
+          wake.wait(lock, [&] { return decoded > i || stop; });
+          if (decoded <= i) return;  // stopped by an error
+          ready = decoded;
         }
         out.convert(i, strip_.data() + i * row_bytes);
       }
+    };
+    const auto hand_over = [&](int rows, bool abort) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        decoded = rows;
+        stop = abort;
+      }
+      wake.notify_one();
     };
     std::thread helper;
     try {
@@ -646,13 +662,14 @@ class RgbeSource final : public RowSource {
     } catch (const std::system_error&) {
       return false;  // no thread to be had: decode serially
     }
+    const int batch_rows = int(std::max<std::size_t>(1, kBatchPixels / width_));
     try {
       for (int i = 0; i < n; ++i) {
         decode_next_scanline(next_row_ + i, strip_.data() + i * row_bytes);
-        decoded.store(i + 1, std::memory_order_release);
+        if ((i + 1) % batch_rows == 0 || i + 1 == n) hand_over(i + 1, false);
       }
     } catch (...) {
-      stop.store(true, std::memory_order_release);
+      hand_over(0, true);
       helper.join();
       throw;
     }

@@ -29,10 +29,12 @@ inline constexpr std::array<double, 5> kPercentiles{0.01, 1.0, 50.0, 99.0, 99.99
 // What the pixels say about clipping and other capture defects.
 struct DefectReport {
   double max_channel = 0;          // largest channel value (pixel units)
-  std::uint64_t near_max_pixels = 0;  // pixels whose largest channel is within one half-float step of it
+  // Neutral pixels (R = G = B to one half-float step) whose largest channel is within one
+  // half-float step of max_channel: a saturated sensor gives the same code in every channel.
+  std::uint64_t near_max_pixels = 0;
   bool plateau = false;            // near_max_pixels ≥ the plateau threshold
   bool neutral_peak = false;       // the brightest pixel has R = G = B (saturated white)
-  std::uint64_t at_half_ceiling = 0;  // channel values ≥ 65504, the half-float maximum
+  std::uint64_t at_half_ceiling = 0;  // channel values ≥ 65504 in a half-float file
   std::uint64_t zero_pixels = 0;   // pixels whose three channels are exactly 0
   bool peak_in_sky = false;        // the brightest pixel lies in the upper hemisphere
   int peak_x = -1, peak_y = -1;    // where the brightest pixel (by luminance) is
@@ -49,8 +51,10 @@ struct RangeResult {
 
 class RangeAnalysis {
  public:
-  // plateau_pixels: how many pixels within one half-float step of the maximum make a plateau.
-  RangeAnalysis(const Layout& layout, const std::array<double, 3>& weights, int plateau_pixels = 4);
+  // plateau_pixels: how many neutral pixels within one half-float step of the maximum make a
+  // plateau. half_source: the file stores half floats, so 65504 is its ceiling.
+  RangeAnalysis(const Layout& layout, const std::array<double, 3>& weights, int plateau_pixels = 4,
+                bool half_source = false);
   // Rows y0 … y0+n−1, in order.
   void add_rows(int y0, int n, const float* r, const float* g, const float* b);
   // Horizontal illuminance of the upper hemisphere in pixel units (for --calibrate-lux).
@@ -75,11 +79,12 @@ class RangeAnalysis {
     void add(double l, double omega);
     LuminanceStats stats(double k) const;
   };
-  void note_channel_max(float m);
+  void note_channel_max(float m, bool is_neutral);
 
   const Layout& layout_;
   std::array<double, 3> w_;
   int plateau_pixels_;
+  bool half_source_;
   Region whole_, sky_;
   double up_ = 0, down_ = 0;
   DefectReport d_;
