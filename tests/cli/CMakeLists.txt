@@ -28,5 +28,6 @@ function(cli_test name)
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/convert.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/range.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/shared_probes.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/man.cmake)
