@@ -4,7 +4,6 @@
 
 #include "probe/colorspace.h"
 #include "probe/error.h"
-#include "probe/exr_io.h"
 #include "probe/photometry.h"
 #include "probe/preview.h"
 #include "probe/resample.h"
@@ -69,7 +68,7 @@ std::string fmt(double v, int precision = 6) {
 int convert(const Options& o) {
   const cli::CommonOptions& c = o.common;
   cli::set_verbosity(c.quiet, c.verbose);
-  if (c.threads > 0) set_exr_threads(c.threads);
+  set_io_threads(c.threads);
   if (o.output != "-" && same_file(o.input, o.output) && !o.in_place)
     throw UsageError("output is the input file; add --in-place to overwrite it", o.output);
   const std::string out_ext = o.output == "-" ? "exr" : extension_of(o.output);

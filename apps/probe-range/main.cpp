@@ -3,7 +3,6 @@
 #include "tool.h"
 
 #include "probe/error.h"
-#include "probe/exr_io.h"
 #include "probe/photometry.h"
 #include "probe/range.h"
 
@@ -213,7 +212,7 @@ void print_table(const std::vector<Row>& rows) {
 int run_range(Options& o) {
   const cli::CommonOptions& c = o.common;
   cli::set_verbosity(c.quiet, c.verbose);
-  set_exr_threads(c.threads);
+  set_io_threads(c.threads);
   if (o.require_dr && !(*o.require_dr > 0.0)) throw UsageError("--require-dr must be positive");
   std::vector<Row> rows;
   int worst = kExitOk;

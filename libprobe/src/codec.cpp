@@ -3,7 +3,7 @@
 namespace probe {
 
 Image read_all(RowSource& src) {
-  Image img(src.width(), src.height());
+  Image img = Image::uninitialized(src.width(), src.height());
   img.meta = src.meta();
   const std::size_t w = static_cast<std::size_t>(src.width());
   while (src.next_row() < src.height()) {

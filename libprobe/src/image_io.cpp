@@ -185,6 +185,11 @@ Image read_image(const std::string& path, const ReadOptions& opt, PixelCensus* c
   return img;
 }
 
+void set_io_threads(int threads) {
+  set_exr_threads(threads);
+  set_rgbe_threads(threads);
+}
+
 std::string extension_of(const std::string& path) {
   const std::string base = base_of(path);
   const auto dot = base.rfind('.');

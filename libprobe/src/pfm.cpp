@@ -27,6 +27,7 @@ namespace {
 constexpr int kMaxDimension = 1 << 20;
 constexpr std::int64_t kMaxPixels = std::int64_t{1} << 31;
 constexpr std::size_t kMaxHeaderBytes = 256;  // three short text fields
+constexpr std::size_t kMaxRoundBytes = std::size_t{16} << 20;
 
 constexpr bool kHostLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
 
@@ -161,15 +162,26 @@ class PfmSource final : public RowSource {
   void read_rows(int n, float* r, float* g, float* b) override {
     if (n < 1 || n > height_ - next_row_)
       throw Error(kExitInternal, path_, "read_rows past the end of the image");
-    // Image rows y … y+n−1 are file rows H−y−n … H−1−y: one contiguous block, reversed.
-    const int y = next_row_;
-    const int first_file_row = height_ - y - n;
+    // Why: rounds of ≤ 16 MiB bound the read buffer whatever n is.
+    const int round_rows = int(std::max<std::size_t>(1, kMaxRoundBytes / row_bytes_));
+    const std::size_t w = width_;
+    for (int done = 0; done < n;) {
+      const int k = std::min(n - done, round_rows);
+      const std::size_t at = std::size_t(done) * w;
+      read_round(k, r + at, g + at, b + at);
+      done += k;
+    }
+  }
+
+ private:
+  // Image rows y … y+n−1 are file rows H−y−n … H−1−y: one contiguous block, reversed.
+  void read_round(int n, float* r, float* g, float* b) {
+    const int first_file_row = height_ - next_row_ - n;
     const std::size_t bytes = std::size_t(n) * row_bytes_;
     buf_.resize(bytes);
-    const std::size_t got = read_at(fd_, buf_.data(), bytes,
-                                    static_cast<std::int64_t>(header_.data_offset) +
-                                        std::int64_t(first_file_row) * row_bytes_,
-                                    path_);
+    const std::int64_t offset = static_cast<std::int64_t>(header_.data_offset) +
+                                std::int64_t(first_file_row) * std::int64_t(row_bytes_);
+    const std::size_t got = read_at(fd_, buf_.data(), bytes, offset, path_);
     if (got < bytes) throw truncated(first_file_row + static_cast<int>(got / row_bytes_));
     const std::size_t w = width_;
     for (int i = 0; i < n; ++i) {
@@ -179,7 +191,6 @@ class PfmSource final : public RowSource {
     next_row_ += n;
   }
 
- private:
   void init(const struct stat& st) {
     unsigned char head[kMaxHeaderBytes];
     const std::size_t n = read_at(fd_, head, sizeof head, 0, path_);

@@ -19,14 +19,18 @@ RangeAnalysis::Histogram::Histogram() {
   hi.assign(n, 0.0);
 }
 
-void RangeAnalysis::Histogram::add(double l, double omega) {
-  if (!(l > 0.0)) {
+long RangeAnalysis::Histogram::bin(double l) const {
+  if (!(l > 0.0)) return -1;
+  const double pos = (std::log2(l) - kMinExp) * kBinsPerOctave;
+  const long n = static_cast<long>(weight.size());
+  return std::clamp(static_cast<long>(pos), 0L, n - 1);
+}
+
+void RangeAnalysis::Histogram::add(long b, double l, double omega) {
+  if (b < 0) {
     zero_weight += omega;
     return;
   }
-  const double pos = (std::log2(l) - kMinExp) * kBinsPerOctave;
-  const long n = static_cast<long>(weight.size());
-  const long b = std::clamp(static_cast<long>(std::floor(pos)), 0L, n - 1);
   weight[b] += omega;
   lo[b] = std::min(lo[b], l);
   hi[b] = std::max(hi[b], l);
@@ -54,8 +58,8 @@ double RangeAnalysis::Histogram::percentile(double p, double total) const {
   return 0.0;
 }
 
-void RangeAnalysis::Region::add(double l, double omega) {
-  hist.add(l, omega);
+void RangeAnalysis::Region::add(long bin, double l, double omega) {
+  hist.add(bin, l, omega);
   min = std::min(min, l);
   max = std::max(max, l);
   if (l > 0.0) min_positive = std::min(min_positive, l);
@@ -96,12 +100,12 @@ bool neutral(float r, float g, float b, float m) {
 void RangeAnalysis::note_channel_max(float m, bool is_neutral) {
   if (m > d_.max_channel) {
     d_.max_channel = m;
-    const float floor = static_cast<float>(m - half_step(m));
-    near_max_.erase(near_max_.begin(), near_max_.lower_bound(floor));
+    near_floor_ = static_cast<float>(m - half_step(m));
+    near_max_.erase(near_max_.begin(), near_max_.lower_bound(near_floor_));
   }
   // The map keeps every value near the running maximum (so pruning stays exact as it rises),
   // counting only the neutral pixels.
-  if (m >= d_.max_channel - half_step(d_.max_channel)) near_max_[m] += is_neutral ? 1 : 0;
+  if (m >= near_floor_) near_max_[m] += is_neutral ? 1 : 0;
 }
 
 void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, const float* b) {
@@ -116,15 +120,16 @@ void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, cons
       const float cr = r[o + i], cg = g[o + i], cb = b[o + i];
       const double l = w_[0] * cr + w_[1] * cg + w_[2] * cb;
       const bool sky = up[i] > down[i];  // same rule as PhotometryPass
-      whole_.add(l, omega[i]);
-      if (sky) sky_.add(l, omega[i]);
+      const long bin = whole_.hist.bin(l);
+      whole_.add(bin, l, omega[i]);
+      if (sky) sky_.add(bin, l, omega[i]);
       up_ += l * up[i];
       down_ += l * down[i];
       const float m = std::max(cr, std::max(cg, cb));
       if (half_source_ && m >= 65504.0f)
         d_.at_half_ceiling += (cr >= 65504.0f) + (cg >= 65504.0f) + (cb >= 65504.0f);
       if (m == 0.0f) ++d_.zero_pixels;
-      if (m > 0.0f && m >= d_.max_channel - half_step(d_.max_channel)) note_channel_max(m, neutral(cr, cg, cb, m));
+      if (m > 0.0f && m >= near_floor_) note_channel_max(m, neutral(cr, cg, cb, m));
       if (l > d_.peak_luminance) {
         d_.peak_luminance = l;
         d_.peak_x = i;

@@ -1,11 +1,17 @@
-// Energy-conserving resampling between layouts (resample.h). Two paths, chosen by pixel count:
-//  * splat (output no finer than the input overall): each input pixel is cut into n×n sub-cells
-//    that carry exact shares of its solid angle; each sub-cell's energy L·Ω and solid angle Ω are
-//    spread over the output pixels that its footprint (a rectangle in the output image) overlaps,
-//    and the output is L = E / A;
-//  * gather (output finer): each output pixel averages k×k bilinear lookups of the input.
-// n and k adapt per pixel to the local size ratio. Both paths end with a per-channel global
-// renormalisation, so Σ L·Ω over the output equals that over the input to rounding.
+// Energy-conserving resampling between layouts (resample.h).
+//
+// Main path, area-weighted (conservative) remapping: every output pixel's footprint in the input
+// image, the quadrilateral of its mapped corners, is cut along the input pixel grid, and the
+// output value is the solid-angle-weighted mean of the input pixels under it. Footprints of
+// neighbouring output pixels share corners, so they tile the input exactly: each input pixel's
+// solid angle is handed out once, which keeps the ∫L dΩ of every region (a sun smaller than an
+// output pixel included) to within the output pixel size, and an identity is a copy.
+// Footprints that straddle a cube face, a lat-long pole or a disc's rim are split recursively.
+//
+// Strong upsampling (output pixels ≤ ¼ of the input's): mean of k×k bilinear lookups per output
+// pixel, because the area-weighted mean of a coarse input would show its pixels as blocks.
+//
+// Both paths end with a per-channel global renormalisation, so Σ L·Ω is conserved to rounding.
 #include "probe/resample.h"
 
 #include "probe/error.h"
@@ -21,8 +27,8 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 
 namespace probe {
 namespace {
@@ -31,20 +37,24 @@ using Vec2 = Imath::V2d;
 using Rgb = std::array<double, 3>;
 
 constexpr double kPi = 3.14159265358979323846;
-// Sub-cells per output pixel width when splatting. Why: with footprints that tile the output
-// (aligned grids), any n conserves each region's energy exactly; n only has to resolve the
-// curvature of the mapping and the slack of axis-aligned footprints on rotated grids.
-static const double kSplatCellsPerOutputPixel = getenv("RS_SPLAT") ? atof(getenv("RS_SPLAT")) : 2.0;
-// Bilinear lookups per input pixel width when gathering. Why: the sum of a tent sampled on a grid
-// of spacing h deviates from its integral by about 2·(h/π)² (Poisson summation), 2 % at h = ⅓ on
-// the worst grids and 0 on grids aligned with the input.
-static const double kGatherLookupsPerInputPixel = getenv("RS_GATHER") ? atof(getenv("RS_GATHER")) : 3.0;
-constexpr int kMaxSubdivision = 64;      // bounds the work per pixel (n², k² ≤ 4096)
-constexpr int kPartialPixelSubdivision = 16;  // pixels whose centre lies outside the domain
-constexpr double kMaxFootprintHalfPx = 4.0;   // near poles and rims the mapping blows up
-// Per-worker splat accumulators (4 floats an output pixel) may use this much in total; beyond it
-// the splat runs on fewer workers, and when even one buffer does not fit, the gather path runs.
-constexpr std::size_t kSplatBufferBudgetBytes = std::size_t{1536} << 20;
+// Footprints wider than this many input pixels are split. Why: a footprint's edges are straight
+// in the input image while the true pixel edges curve; at 4 px the sagitta is below 1e-3 px
+// except next to poles and rims, where the split continues because of the extent anyway.
+constexpr double kMaxFootprintPx = 4.0;
+// Depth of footprint splitting for footprints that straddle a seam (a cube edge, a disc's rim):
+// 2⁻⁷ of an output pixel is far below any visible error, and the splitting only follows the
+// parts that straddle.
+constexpr int kMaxSplitDepth = 7;
+// Wide footprints are split at most this deep (down from 2⁵ · kMaxFootprintPx = 128 px). Why:
+// next to a disc's rim, which is the single direction +Z, footprints stay wide however small
+// they get; beyond this depth they are cut as they are.
+constexpr int kMaxWideSplitDepth = 5;
+// The bilinear path runs when the output has at least this many times the input's pixels.
+constexpr double kUpsamplingRatio = 4.0;
+// Bilinear lookups per input pixel width. Why: the sum of a tent sampled on a grid of spacing h
+// deviates from its integral by about 2·(h/π)² (Poisson summation): below 1 % at h = ⅓.
+constexpr double kLookupsPerInputPixel = 3.0;
+constexpr int kMaxLookupsPerSide = 64;  // bounds the work per output pixel
 
 int worker_count(int requested) {
   if (requested > 0) return requested;
@@ -52,16 +62,14 @@ int worker_count(int requested) {
   return hw > 0 ? static_cast<int>(hw) : 1;
 }
 
-// Runs body(begin, end, worker) over [0, count) in chunks; chunk c goes to worker c % workers, so
-// what each worker accumulates, and in which order, does not depend on timing: results are
-// reproducible for a given thread count. Rethrows the first exception of any worker.
+// Runs body(begin, end) over [0, count) in chunks on `workers` threads; chunk c goes to worker
+// c % workers. Rethrows the first exception of any worker.
 template <class Body>
 void parallel_chunks(int count, int chunk, int workers, Body body) {
   const int chunks = (count + chunk - 1) / chunk;
   workers = std::max(1, std::min(workers, chunks));
   auto run = [&](int w) {
-    for (int c = w; c < chunks; c += workers)
-      body(c * chunk, std::min(count, (c + 1) * chunk), w);
+    for (int c = w; c < chunks; c += workers) body(c * chunk, std::min(count, (c + 1) * chunk));
   };
   if (workers == 1) {
     run(0);
@@ -84,25 +92,29 @@ void parallel_chunks(int count, int chunk, int workers, Body body) {
   if (error) std::rethrow_exception(error);
 }
 
-// Rows per chunk: small enough to balance the workers, large enough to amortise per-chunk work.
+// Rows per chunk: small enough to balance the workers, large enough to amortise a chunk's setup.
 int row_chunk(int rows, int workers) { return std::max(1, std::min(32, rows / (4 * workers))); }
 
-// rotation · d and rotationᵀ · d, with rotation[row][column] acting on column vectors.
-Vec3 rotate(const Mat3& r, const Vec3& d) {
-  return Vec3(r[0][0] * d.x + r[0][1] * d.y + r[0][2] * d.z,
-              r[1][0] * d.x + r[1][1] * d.y + r[1][2] * d.z,
-              r[2][0] * d.x + r[2][1] * d.y + r[2][2] * d.z);
+// m · d, with m[row][column] acting on column vectors.
+Vec3 apply(const Mat3& m, const Vec3& d) {
+  return Vec3(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z,
+              m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z,
+              m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z);
 }
-Vec3 rotate_back(const Mat3& r, const Vec3& d) {
-  return Vec3(r[0][0] * d.x + r[1][0] * d.y + r[2][0] * d.z,
-              r[0][1] * d.x + r[1][1] * d.y + r[2][1] * d.z,
-              r[0][2] * d.x + r[1][2] * d.y + r[2][2] * d.z);
+
+// a · b for matrices acting on column vectors.
+Mat3 multiply(const Mat3& a, const Mat3& b) {
+  Mat3 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      m[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+  return m;
 }
 
 // A layout's pixels as a grid: exact solid angles and the region each pixel belongs to.
-// Why regions: neighbouring image pixels are neighbouring directions only within one cube face
-// (or cross cell); a lat-long instead wraps around in x. Interpolation and footprints stay within
-// one region.
+// Why regions: neighbouring image pixels are neighbouring directions only within one cube face or
+// cross cell, so footprints and interpolation never cross a region's edge; a lat-long instead
+// wraps around in x.
 class PixelGrid {
  public:
   PixelGrid(const Layout& layout, int workers)
@@ -116,33 +128,27 @@ class PixelGrid {
     if (wraps_) {
       row_.resize(height_);
       for (int j = 0; j < height_; ++j) row_[j] = layout.solid_angle(0, j);
-      valid_pixels_ = static_cast<std::size_t>(width_) *
-                      std::count_if(row_.begin(), row_.end(), [](double o) { return o > 0.0; });
+      valid_pixels_ = static_cast<std::size_t>(width_) * height_;
       return;
     }
     pixel_.resize(static_cast<std::size_t>(width_) * height_);
-    std::vector<std::size_t> valid(worker_count(workers), 0);
-    parallel_chunks(height_, row_chunk(height_, valid.size()), valid.size(),
-                    [&](int j0, int j1, int w) {
-                      std::vector<double> omega(width_);
-                      for (int j = j0; j < j1; ++j) {
-                        layout.row_weights(j, omega.data(), nullptr, nullptr);
-                        for (int i = 0; i < width_; ++i) {
-                          pixel_[index(i, j)] = static_cast<float>(omega[i]);
-                          valid[w] += omega[i] > 0.0;
-                        }
-                      }
-                    });
-    for (std::size_t v : valid) valid_pixels_ += v;
+    parallel_chunks(height_, row_chunk(height_, workers), workers, [&](int j0, int j1) {
+      std::vector<double> omega(width_);
+      for (int j = j0; j < j1; ++j) {
+        layout.row_weights(j, omega.data(), nullptr, nullptr);
+        std::copy(omega.begin(), omega.end(), pixel_.begin() + index(0, j));
+      }
+    });
+    valid_pixels_ = std::count_if(pixel_.begin(), pixel_.end(), [](float o) { return o > 0.0f; });
   }
 
   const Layout& layout() const { return layout_; }
   int width() const { return width_; }
   int height() const { return height_; }
-  bool wraps() const { return wraps_; }
   std::size_t valid_pixels() const { return valid_pixels_; }
   std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * width_ + i; }
 
+  // Exact solid angle (sr) of pixel (i, j), inside the image.
   double solid_angle(int i, int j) const { return wraps_ ? row_[j] : pixel_[index(i, j)]; }
   int region(int i, int j) const { return face_ > 0 ? (j / face_) * 8 + i / face_ : 0; }
   // Column i wrapped around for a lat-long, or −1 outside the image.
@@ -150,13 +156,22 @@ class PixelGrid {
     if (wraps_) return ((i % width_) + width_) % width_;
     return i >= 0 && i < width_ ? i : -1;
   }
+  // Pixel (column(i), j) when it is inside the image, in `region` and not masked.
+  bool usable(int i, int j, int region, std::size_t* idx) const {
+    const int col = column(i);
+    if (col < 0 || j < 0 || j >= height_ || this->region(col, j) != region ||
+        !(solid_angle(col, j) > 0.0))
+      return false;
+    *idx = index(col, j);
+    return true;
+  }
   // The pixel holding image point (x, y); points on or beyond the border go to the nearest one.
   void containing(double x, double y, int* i, int* j) const {
     const int ix = static_cast<int>(std::floor(x));
     *i = wraps_ ? column(ix) : std::clamp(ix, 0, width_ - 1);
     *j = std::clamp(static_cast<int>(std::floor(y)), 0, height_ - 1);
   }
-  // b − a in image units, taking the short way round a lat-long.
+  // b − a in image pixels, the short way round a lat-long.
   Vec2 difference(const Vec2& a, const Vec2& b) const {
     Vec2 d = b - a;
     if (wraps_) {
@@ -165,6 +180,12 @@ class PixelGrid {
     }
     return d;
   }
+  // True when pixel (i, j) touches a region's edge (cube layouts only): its corners are then
+  // computed just inside it, because a corner on the edge may belong to another face.
+  bool on_region_edge(int i, int j) const {
+    return face_ > 0 && (i % face_ == 0 || (i + 1) % face_ == 0 || j % face_ == 0 ||
+                         (j + 1) % face_ == 0);
+  }
 
  private:
   const Layout& layout_;
@@ -172,82 +193,357 @@ class PixelGrid {
   int height_;
   int face_;
   bool wraps_;
-  std::vector<double> row_;    // lat-long: solid angle of each row's pixels
-  std::vector<float> pixel_;   // other layouts: solid angle of each pixel
+  std::vector<double> row_;   // lat-long: solid angle of each row's pixels
+  std::vector<float> pixel_;  // other layouts: solid angle of each pixel
   std::size_t valid_pixels_ = 0;
 };
 
+// ---- polygons in an image, cut along its pixel grid ----
+
+// A small polygon: a quadrilateral cut by a few grid lines.
+struct Polygon {
+  int size = 0;
+  std::array<Vec2, 16> v;
+  void add(const Vec2& p) { v[size++] = p; }
+};
+
+// Splits p by the grid line x = at (axis 0) or y = at (axis 1) into its parts on each side
+// (Sutherland–Hodgman; the parts' signed areas are right for any simple polygon).
+void split(const Polygon& p, int axis, double at, Polygon* below, Polygon* above) {
+  below->size = above->size = 0;
+  for (int k = 0; k < p.size; ++k) {
+    const Vec2& a = p.v[k];
+    const Vec2& b = p.v[k + 1 < p.size ? k + 1 : 0];
+    const double da = a[axis] - at, db = b[axis] - at;
+    if (da <= 0.0) below->add(a);
+    if (da >= 0.0) above->add(a);
+    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) {
+      const Vec2 c = a + (b - a) * (da / (da - db));
+      below->add(c);
+      above->add(c);
+    }
+  }
+}
+
+// The part of a polygon in pixel cell (x, y) of the unbounded grid: its signed area (px²) and
+// signed first moments ∫x dA, ∫y dA.
+struct Piece {
+  int x, y;
+  double area;
+  Vec2 first;
+};
+
+Piece moments(const Polygon& p, int x, int y) {
+  Piece piece{x, y, 0.0, Vec2(0.0, 0.0)};
+  for (int k = 0; k < p.size; ++k) {
+    const Vec2& s = p.v[k];
+    const Vec2& t = p.v[k + 1 < p.size ? k + 1 : 0];
+    const double cross = s.x * t.y - t.x * s.y;
+    piece.area += cross;
+    piece.first += (s + t) * cross;
+  }
+  piece.area *= 0.5;
+  piece.first /= 6.0;
+  return piece;
+}
+
+// Cuts polygon p (at most 4 + 2·4 vertices after cutting) into its pieces, one a cell it covers.
+void cut(const Polygon& p, std::vector<Piece>* pieces) {
+  pieces->clear();
+  double x_lo = p.v[0].x, x_hi = x_lo, y_lo = p.v[0].y, y_hi = y_lo;
+  for (int k = 1; k < p.size; ++k) {
+    x_lo = std::min(x_lo, p.v[k].x);
+    x_hi = std::max(x_hi, p.v[k].x);
+    y_lo = std::min(y_lo, p.v[k].y);
+    y_hi = std::max(y_hi, p.v[k].y);
+  }
+  const int x0 = static_cast<int>(std::floor(x_lo)), x1 = static_cast<int>(std::floor(x_hi));
+  const int y0 = static_cast<int>(std::floor(y_lo)), y1 = static_cast<int>(std::floor(y_hi));
+  if (x0 == x1 && y0 == y1) {  // the common case when downsampling: inside one cell
+    pieces->push_back(moments(p, x0, y0));
+    return;
+  }
+  Polygon rest = p, strip, next, cell, strip_rest;
+  for (int x = x0; x <= x1; ++x) {
+    if (x < x1) {
+      split(rest, 0, x + 1.0, &strip, &next);
+      rest = next;
+    } else {
+      strip = rest;
+    }
+    for (int y = y0; y <= y1 && strip.size >= 3; ++y) {
+      if (y < y1) {
+        split(strip, 1, y + 1.0, &cell, &strip_rest);
+        strip = strip_rest;
+      } else {
+        cell = strip;
+      }
+      if (cell.size >= 3) pieces->push_back(moments(cell, x, y));
+    }
+  }
+}
+
+// ---- area-weighted remapping ----
+
+// A point of the output image and where it lands in the input image.
+struct Node {
+  Vec2 out;         // output image point (pixels)
+  Vec2 in;          // input image point (pixels)
+  int region = -1;  // input region of the pixel holding `in`
+  bool ok = false;  // false outside the output layout's domain
+};
+
+// Output pixels as area-weighted means of the input pixels under their footprints.
+class AreaGather {
+ public:
+  AreaGather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
+             const Mat3& rotation)
+      : in_(in), in_grid_(in_grid), out_grid_(out_grid), rotation_(rotation) {}
+
+  struct Scratch {
+    std::vector<Node> top, bottom;  // corners of the current output row
+    std::vector<Piece> pieces;
+  };
+
+  // Output rows [j0, j1): L where the footprint reached input pixels, untouched elsewhere.
+  // Returns the pixels it could not fill, as (i, j) pairs.
+  void rows(int j0, int j1, Image* out, Scratch* s, std::vector<std::array<int, 2>>* missed) const {
+    const int w = out_grid_.width();
+    s->top.resize(w + 1);
+    s->bottom.resize(w + 1);
+    corner_row(j0, &s->top);
+    for (int j = j0; j < j1; ++j) {
+      corner_row(j + 1, &s->bottom);
+      for (int i = 0; i < w; ++i) {
+        if (!(out_grid_.solid_angle(i, j) > 0.0)) continue;
+        Rgb l;
+        if (pixel(i, j, s, &l)) {
+          for (int c = 0; c < 3; ++c) out->at(c, i, j) = static_cast<float>(l[c]);
+        } else {
+          missed->push_back({i, j});
+        }
+      }
+      std::swap(s->top, s->bottom);
+    }
+  }
+
+ private:
+  // Σ w·L and Σ w over the pieces of one output pixel (w in sr).
+  struct Sum {
+    Rgb wl{0.0, 0.0, 0.0};
+    double w = 0.0;
+  };
+
+  Node node(const Vec2& out) const {
+    Node n;
+    n.out = out;
+    Vec3 d;
+    if (!out_grid_.layout().direction(out.x, out.y, &d)) return n;
+    in_grid_.layout().image_point(apply(rotation_, d), &n.in.x, &n.in.y);
+    int i, j;
+    in_grid_.containing(n.in.x, n.in.y, &i, &j);
+    n.region = in_grid_.region(i, j);
+    n.ok = true;
+    return n;
+  }
+
+  void corner_row(int y, std::vector<Node>* row) const {
+    for (int x = 0; x <= out_grid_.width(); ++x) (*row)[x] = node(Vec2(x, y));
+  }
+
+  bool pixel(int i, int j, Scratch* s, Rgb* l) const {
+    std::array<Node, 4> q{s->top[i], s->top[i + 1], s->bottom[i + 1], s->bottom[i]};
+    if (out_grid_.on_region_edge(i, j)) {
+      constexpr double kInside = 1e-6;  // pixels
+      q = {node(Vec2(i + kInside, j + kInside)), node(Vec2(i + 1 - kInside, j + kInside)),
+           node(Vec2(i + 1 - kInside, j + 1 - kInside)), node(Vec2(i + kInside, j + 1 - kInside))};
+    }
+    Sum sum;
+    footprint(q, out_grid_.solid_angle(i, j), 0, s, &sum);
+    if (!(sum.w > 0.0)) return false;
+    for (int c = 0; c < 3; ++c) (*l)[c] = sum.wl[c] / sum.w;
+    return true;
+  }
+
+  // Adds the input under the output quadrilateral q (corners in order around it) of solid angle
+  // omega (sr) to *sum, splitting q into four when its image is not one small quadrilateral
+  // within one input region.
+  void footprint(const std::array<Node, 4>& q, double omega, int depth, Scratch* s,
+                 Sum* sum) const {
+    { static std::mutex mm; static long cnt[16][3]; std::lock_guard<std::mutex> g(mm); bool ok = std::all_of(q.begin(), q.end(), [](const Node& n){return n.ok;}); bool reg = std::all_of(q.begin(), q.end(), [&](const Node& n){return n.region == q[0].region;}); cnt[depth][ok ? (reg ? 0 : 1) : 2]++; static bool r = false; if (!r) { r = true; std::atexit([]{ for (int d = 0; d < 9; ++d) fprintf(stderr, "depth %d: ok %ld region %ld invalid %ld\n", d, cnt[d][0], cnt[d][1], cnt[d][2]); }); } }
+    Polygon poly;
+    bool wide = false;
+    if (flatten(q, &poly, &wide) && (!wide || depth >= kMaxWideSplitDepth) &&
+        add_pieces(poly, q[0].region, s, sum))
+      return;
+    auto mid = [&](int a, int b) { return node(0.5 * (q[a].out + q[b].out)); };
+    const Node centre = node(0.25 * (q[0].out + q[1].out + q[2].out + q[3].out));
+    const bool outside = !centre.ok && std::none_of(q.begin(), q.end(), [](const Node& n) { return n.ok; });
+    if (outside) return;  // beyond a disc's rim: the pixel's domain is elsewhere
+    if (depth >= kMaxSplitDepth) {
+      add_point(centre, omega, sum);
+      return;
+    }
+    const Node m01 = mid(0, 1), m12 = mid(1, 2), m23 = mid(2, 3), m30 = mid(3, 0);
+    const double quarter = 0.25 * omega;
+    footprint({q[0], m01, centre, m30}, quarter, depth + 1, s, sum);
+    footprint({m01, q[1], m12, centre}, quarter, depth + 1, s, sum);
+    footprint({centre, m12, q[2], m23}, quarter, depth + 1, s, sum);
+    footprint({m30, centre, m23, q[3]}, quarter, depth + 1, s, sum);
+  }
+
+  // q's image in the input as one polygon, when all its corners are in the domain and in one
+  // input region (lat-long seams unwrapped); *wide when it is more than kMaxFootprintPx across.
+  bool flatten(const std::array<Node, 4>& q, Polygon* poly, bool* wide) const {
+    poly->size = 0;
+    double x_lo = q[0].in.x, x_hi = x_lo, y_lo = q[0].in.y, y_hi = y_lo;
+    for (const Node& n : q) {
+      if (!n.ok || n.region != q[0].region) return false;
+      const Vec2 p = q[0].in + in_grid_.difference(q[0].in, n.in);
+      poly->add(p);
+      x_lo = std::min(x_lo, p.x);
+      x_hi = std::max(x_hi, p.x);
+      y_lo = std::min(y_lo, p.y);
+      y_hi = std::max(y_hi, p.y);
+    }
+    *wide = std::max(x_hi - x_lo, y_hi - y_lo) > kMaxFootprintPx;
+    return true;
+  }
+
+  // Adds the input pixels under poly (in `region`); false when it covers none.
+  // Why the weights: each piece counts with its solid angle ∫ρ dA, ρ the input's solid angle per
+  // image area, modelled as linear within each input pixel (slopes from its neighbours) so that
+  // it integrates to the pixel's exact Ω. Tiling footprints then hand out every input pixel's Ω
+  // exactly once, and the density's variation inside a pixel (large in a lat-long's pole rows)
+  // does not skew the split between the output pixels that share it.
+  bool add_pieces(const Polygon& poly, int region, Scratch* s, Sum* sum) const {
+    cut(poly, &s->pieces);
+    const double sign = moments(poly, 0, 0).area < 0.0 ? -1.0 : 1.0;
+    Sum part;
+    std::size_t idx;
+    for (const Piece& p : s->pieces) {
+      if (!in_grid_.usable(p.x, p.y, region, &idx)) continue;
+      const double w = sign * piece_solid_angle(p, region);
+      if (!(w > 0.0)) continue;
+      for (int c = 0; c < 3; ++c) part.wl[c] += w * in_.plane(c)[idx];
+      part.w += w;
+    }
+    if (!(part.w > 0.0)) return false;
+    for (int c = 0; c < 3; ++c) sum->wl[c] += part.wl[c];
+    sum->w += part.w;
+    return true;
+  }
+
+  double piece_solid_angle(const Piece& p, int region) const {
+    const int col = in_grid_.column(p.x);
+    const double rho = in_grid_.solid_angle(col, p.y);
+    // Piece centroid relative to the cell centre, times the piece's area.
+    const Vec2 offset = p.first - Vec2(p.x + 0.5, p.y + 0.5) * p.area;
+    return rho * p.area + slope(col, p.y, 0, region) * offset.x +
+           slope(col, p.y, 1, region) * offset.y;
+  }
+
+  // d(ρ)/dx or d(ρ)/dy (sr/px³) at input pixel (i, j), from its neighbours in the same region;
+  // limited so that ρ stays ≥ 0 across the pixel.
+  double slope(int i, int j, int axis, int region) const {
+    const int di = axis == 0 ? 1 : 0, dj = axis == 1 ? 1 : 0;
+    std::size_t idx;
+    const bool lo = in_grid_.usable(i - di, j - dj, region, &idx);
+    const bool hi = in_grid_.usable(i + di, j + dj, region, &idx);
+    const double rho = in_grid_.solid_angle(i, j);
+    auto at = [&](int k) { return in_grid_.solid_angle(in_grid_.column(i + k * di), j + k * dj); };
+    double g = 0.0;
+    if (lo && hi) {
+      g = 0.5 * (at(1) - at(-1));
+    } else if (hi) {
+      g = at(1) - rho;
+    } else if (lo) {
+      g = rho - at(-1);
+    }
+    return std::clamp(g, -2.0 * rho, 2.0 * rho);
+  }
+
+  // The last resort for a tiny piece of footprint: all of it to the input pixel at its centre.
+  void add_point(const Node& n, double omega, Sum* sum) const {
+    if (!n.ok) return;
+    int i, j;
+    in_grid_.containing(n.in.x, n.in.y, &i, &j);
+    if (!(in_grid_.solid_angle(i, j) > 0.0)) return;
+    const std::size_t idx = in_grid_.index(i, j);
+    for (int c = 0; c < 3; ++c) sum->wl[c] += omega * in_.plane(c)[idx];
+    sum->w += omega;
+  }
+
+  const Image& in_;
+  const PixelGrid& in_grid_;
+  const PixelGrid& out_grid_;
+  Mat3 rotation_;
+};
+
+// ---- bilinear gathering ----
+
 // The step between grid neighbours along one axis at `cur`, from whichever neighbours are usable:
-// central difference when both are, one-sided when one is. False when neither is.
-template <class T, class Diff>
-bool grid_step(const T* prev, const T& cur, const T* next, Diff diff, T* step) {
+// central difference when both are, one-sided when one is; false when neither is.
+bool grid_step(const Vec3* prev, const Vec3& cur, const Vec3* next, Vec3* step) {
   if (prev && next) {
-    *step = diff(*prev, *next) * 0.5;
+    *step = (*next - *prev) * 0.5;
   } else if (next) {
-    *step = diff(cur, *next);
+    *step = *next - cur;
   } else if (prev) {
-    *step = diff(*prev, cur);
+    *step = cur - *prev;
   } else {
     return false;
   }
   return true;
 }
 
-// The n×n sub-cells of one pixel: centre directions and their shares of the pixel's solid angle.
+// The k×k sub-cells of one pixel: centre directions and their shares of its solid angle.
 struct Subcells {
-  int n = 0;
-  std::vector<Vec3> dir;      // b·n + a for sub-cell (a, b), a along x
+  std::vector<Vec3> dir;      // b·k + a for sub-cell (a, b), a along x
   std::vector<char> ok;       // centre inside the layout's domain
   std::vector<double> share;  // sums to 1 over the valid sub-cells
 };
 
 // Fills *s for pixel (i, j) of `layout`; false when no sub-cell centre lies in the domain.
-// Why the shares: the solid angle per image area varies across a pixel by large factors in a
-// lat-long's pole rows and at a mirror ball's rim, so each sub-cell gets the local Jacobian
-// |∂d/∂x × ∂d/∂y|, estimated from differences between neighbouring sub-cell centres; the shares
-// only split the pixel's exact solid angle, so their errors move energy by less than a pixel.
-bool subdivide(const Layout& layout, int i, int j, int n, Subcells* s) {
-  s->n = n;
-  const int cells = n * n;
+// Why the shares: the solid angle per image area varies across a pixel (by large factors in a
+// lat-long's pole rows), so each sub-cell gets the local Jacobian |∂d/∂x × ∂d/∂y|, estimated
+// from differences between neighbouring sub-cell centres.
+bool subdivide(const Layout& layout, int i, int j, int k, Subcells* s) {
+  const int cells = k * k;
   s->dir.resize(cells);
   s->ok.assign(cells, 0);
   s->share.assign(cells, 0.0);
   int valid = 0;
-  for (int b = 0; b < n; ++b)
-    for (int a = 0; a < n; ++a) {
-      const int c = b * n + a;
-      s->ok[c] = layout.direction(i + (a + 0.5) / n, j + (b + 0.5) / n, &s->dir[c]);
+  for (int b = 0; b < k; ++b)
+    for (int a = 0; a < k; ++a) {
+      const int c = b * k + a;
+      s->ok[c] = layout.direction(i + (a + 0.5) / k, j + (b + 0.5) / k, &s->dir[c]);
       valid += s->ok[c];
     }
   if (valid == 0) return false;
-  if (n == 1) {
-    s->share[0] = 1.0;
-    return true;
-  }
   auto at = [&](int a, int b) -> const Vec3* {
-    if (a < 0 || a >= n || b < 0 || b >= n || !s->ok[b * n + a]) return nullptr;
-    return &s->dir[b * n + a];
+    if (a < 0 || a >= k || b < 0 || b >= k || !s->ok[b * k + a]) return nullptr;
+    return &s->dir[b * k + a];
   };
-  auto diff = [](const Vec3& p, const Vec3& q) { return q - p; };
   double known_sum = 0.0;
   int known = 0;
-  for (int b = 0; b < n; ++b)
-    for (int a = 0; a < n; ++a) {
-      const int c = b * n + a;
+  for (int b = 0; b < k; ++b)
+    for (int a = 0; a < k; ++a) {
+      const int c = b * k + a;
       Vec3 dx, dy;
-      if (!s->ok[c] || !grid_step(at(a - 1, b), s->dir[c], at(a + 1, b), diff, &dx) ||
-          !grid_step(at(a, b - 1), s->dir[c], at(a, b + 1), diff, &dy))
+      if (!s->ok[c] || !grid_step(at(a - 1, b), s->dir[c], at(a + 1, b), &dx) ||
+          !grid_step(at(a, b - 1), s->dir[c], at(a, b + 1), &dy))
         continue;
       s->share[c] = dx.cross(dy).length();
       known_sum += s->share[c];
       ++known;
     }
-  // Sub-cells without usable neighbours (isolated at a rim) get the mean of the others.
+  // A lone sub-cell (k = 1, or isolated at a rim) gets the mean of the others.
   const double fill = known > 0 && known_sum > 0.0 ? known_sum / known : 1.0;
   double total = 0.0;
   for (int c = 0; c < cells; ++c) {
     if (!s->ok[c]) continue;
-    if (!(s->share[c] > 0.0) || known_sum <= 0.0) s->share[c] = fill;
+    if (!(s->share[c] > 0.0)) s->share[c] = fill;
     total += s->share[c];
   }
   for (double& w : s->share) w /= total;
@@ -271,18 +567,12 @@ class Interpolator {
     std::array<double, 4> w{};
     int count = 0;
     double total = 0.0;
-    for (int dj = 0; dj < 2; ++dj) {
-      const int jj = j0 + dj;
-      if (jj < 0 || jj >= grid_.height()) continue;
+    for (int dj = 0; dj < 2; ++dj)
       for (int di = 0; di < 2; ++di) {
-        const int ii = grid_.column(i0 + di);
-        if (ii < 0 || grid_.region(ii, jj) != region || !(grid_.solid_angle(ii, jj) > 0.0))
-          continue;
+        if (!grid_.usable(i0 + di, j0 + dj, region, &idx[count])) continue;
         w[count] = (di ? fx : 1.0 - fx) * (dj ? fy : 1.0 - fy);
-        idx[count++] = grid_.index(ii, jj);
-        total += w[count - 1];
+        total += w[count++];
       }
-    }
     if (!(total > 0.0)) {
       if (!(grid_.solid_angle(ci, cj) > 0.0)) return false;
       count = 1;
@@ -302,37 +592,36 @@ class Interpolator {
   const PixelGrid& grid_;
 };
 
-// Output pixels from the input: k×k sub-cells of each output pixel, each a bilinear lookup of
-// the input at the direction its centre sees, averaged with the sub-cells' solid-angle shares.
-class Gatherer {
+// Output pixels as the mean of k×k bilinear lookups of the input, one at the direction each
+// sub-cell's centre sees, weighted by the sub-cells' solid angles.
+class BilinearGather {
  public:
-  Gatherer(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid, const Mat3& r)
-      : in_grid_(in_grid), out_grid_(out_grid), rotation_(r), lookup_(in, in_grid) {}
+  BilinearGather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
+                 const Mat3& rotation)
+      : in_grid_(in_grid), out_grid_(out_grid), rotation_(rotation), lookup_(in, in_grid) {}
 
   // Mean radiance over output pixel (i, j); false when no sub-cell finds input.
   bool pixel(int i, int j, Subcells* scratch, Rgb* rgb) const {
-    // A partial pixel (a mirror ball's rim) may need finer sub-cells to find its domain.
-    for (int k = lookups_per_side(i, j);; k = std::min(kMaxSubdivision, 4 * k)) {
+    // A partial pixel (a disc's rim) may need finer sub-cells to find its domain.
+    for (int k = lookups_per_side(i, j);; k = std::min(kMaxLookupsPerSide, 4 * k)) {
       if (average(i, j, k, scratch, rgb)) return true;
-      if (k >= kMaxSubdivision) return false;
+      if (k >= kMaxLookupsPerSide) return false;
     }
   }
 
  private:
-  // Why: lookups spaced 1/kGatherLookupsPerInputPixel input pixels apart keep the tent sum's
-  // ripple (and so a sub-pixel sun's energy error) small; k follows the local size ratio.
+  // k follows the local size ratio so that lookups are 1/kLookupsPerInputPixel input pixels apart.
   int lookups_per_side(int i, int j) const {
     Vec3 d;
-    const Layout& out = out_grid_.layout();
-    if (!out.direction(i + 0.5, j + 0.5, &d)) return kPartialPixelSubdivision;
+    if (!out_grid_.layout().direction(i + 0.5, j + 0.5, &d)) return 16;
     double x, y;
-    in_grid_.layout().image_point(rotate(rotation_, d), &x, &y);
+    in_grid_.layout().image_point(apply(rotation_, d), &x, &y);
     int ii, jj;
     in_grid_.containing(x, y, &ii, &jj);
     const double in_omega = in_grid_.solid_angle(ii, jj);
     const double ratio = in_omega > 0.0 ? out_grid_.solid_angle(i, j) / in_omega : 1.0;
-    const int k = static_cast<int>(std::ceil(kGatherLookupsPerInputPixel * std::sqrt(ratio)));
-    return std::clamp(k, 1, kMaxSubdivision);
+    const int k = static_cast<int>(std::ceil(kLookupsPerInputPixel * std::sqrt(ratio)));
+    return std::clamp(k, 1, kMaxLookupsPerSide);
   }
 
   bool average(int i, int j, int k, Subcells* s, Rgb* rgb) const {
@@ -342,7 +631,7 @@ class Gatherer {
     for (int c = 0; c < k * k; ++c) {
       if (!s->ok[c]) continue;
       double x, y;
-      in_grid_.layout().image_point(rotate(rotation_, s->dir[c]), &x, &y);
+      in_grid_.layout().image_point(apply(rotation_, s->dir[c]), &x, &y);
       Rgb l;
       if (!lookup_.at(x, y, &l)) continue;
       for (int ch = 0; ch < 3; ++ch) sum[ch] += s->share[c] * l[ch];
@@ -359,217 +648,52 @@ class Gatherer {
   Interpolator lookup_;
 };
 
-// Where an input point lands in the output image.
-struct Mapped {
-  Vec2 p;
-  int region = -1;  // output region of the pixel holding p
-  bool ok = false;  // false outside the input domain
-};
+// ---- drivers ----
 
-// Splat accumulator: E_r, E_g, E_b (energy, L·sr) and A (sr) for every output pixel.
-using Accumulator = std::vector<float>;
-
-// Input pixels spread over the output. A sub-cell's footprint is the axis-aligned box around its
-// output point that spans its neighbours' steps; its energy and solid angle go to the output
-// pixels in proportion to the overlap. Why: on grids aligned with the output (identity, turns
-// about +Y of a lat-long, integer size ratios) the footprints tile the output exactly, so every
-// pixel's A equals its Ω and every region keeps its energy, sharp features included.
-class Splatter {
- public:
-  Splatter(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid, const Mat3& r)
-      : in_(in), in_grid_(in_grid), out_grid_(out_grid), rotation_(r) {}
-
-  // Splats input rows [j0, j1) into acc.
-  void rows(int j0, int j1, Accumulator* acc) const {
-    const int w = in_grid_.width();
-    std::vector<Mapped> up(w), row(w), down(w);
-    map_row(j0 - 1, &up);
-    map_row(j0, &row);
-    Subcells scratch;
-    std::vector<Mapped> sub;
-    for (int j = j0; j < j1; ++j) {
-      map_row(j + 1, &down);
-      for (int i = 0; i < w; ++i) pixel(i, j, up, row, down, &scratch, &sub, acc);
-      std::swap(up, row);
-      std::swap(row, down);
+void area_gather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
+                 const Mat3& rotation, int workers, Image* out) {
+  const AreaGather gather(in, in_grid, out_grid, rotation);
+  const BilinearGather fill(in, in_grid, out_grid, rotation);
+  const int h = out_grid.height();
+  parallel_chunks(h, row_chunk(h, workers), workers, [&](int j0, int j1) {
+    AreaGather::Scratch scratch;
+    std::vector<std::array<int, 2>> missed;
+    gather.rows(j0, j1, out, &scratch, &missed);
+    // Pixels whose footprint found no input pixel (slivers at a disc's rim): a lookup.
+    Subcells cells;
+    for (const auto& [i, j] : missed) {
+      Rgb l;
+      if (!fill.pixel(i, j, &cells, &l)) continue;
+      for (int c = 0; c < 3; ++c) out->at(c, i, j) = static_cast<float>(l[c]);
     }
-  }
+  });
+}
 
- private:
-  Mapped map_direction(const Vec3& d_in) const {
-    Mapped m;
-    out_grid_.layout().image_point(rotate_back(rotation_, d_in), &m.p.x, &m.p.y);
-    int i, j;
-    out_grid_.containing(m.p.x, m.p.y, &i, &j);
-    m.region = out_grid_.region(i, j);
-    m.ok = true;
-    return m;
-  }
-
-  void map_row(int j, std::vector<Mapped>* row) const {
-    for (int i = 0; i < in_grid_.width(); ++i) {
-      Mapped& m = (*row)[i];
-      m.ok = false;
-      Vec3 d;
-      if (j < 0 || j >= in_grid_.height() || !(in_grid_.solid_angle(i, j) > 0.0) ||
-          !in_grid_.layout().direction(i + 0.5, j + 0.5, &d))
-        continue;
-      m = map_direction(d);
-    }
-  }
-
-  // Steps of the output point per input step in x and y, from mapped neighbours in the same input
-  // and output regions; false when either axis has no usable neighbour.
-  template <class At>
-  bool steps(const Mapped& c, At at, int a, int b, Vec2* sx, Vec2* sy) const {
-    auto diff = [&](const Vec2& p, const Vec2& q) { return out_grid_.difference(p, q); };
-    auto usable = [&](const Mapped* m) -> const Vec2* {
-      return m && m->ok && m->region == c.region ? &m->p : nullptr;
-    };
-    return grid_step(usable(at(a - 1, b)), c.p, usable(at(a + 1, b)), diff, sx) &&
-           grid_step(usable(at(a, b - 1)), c.p, usable(at(a, b + 1)), diff, sy);
-  }
-
-  void pixel(int i, int j, const std::vector<Mapped>& up, const std::vector<Mapped>& row,
-             const std::vector<Mapped>& down, Subcells* s, std::vector<Mapped>* sub,
-             Accumulator* acc) const {
-    const double omega = in_grid_.solid_angle(i, j);
-    if (!(omega > 0.0)) return;
-    const std::size_t idx = in_grid_.index(i, j);
-    const Rgb l{in_.plane(0)[idx], in_.plane(1)[idx], in_.plane(2)[idx]};
-    const Mapped& c = row[i];
-    const int region = in_grid_.region(i, j);
-    auto at = [&](int a, int b) -> const Mapped* {
-      const int ii = in_grid_.column(a);
-      if (ii < 0 || b < j - 1 || b > j + 1 || in_grid_.region(ii, b) != region) return nullptr;
-      return b < j ? &up[ii] : b > j ? &down[ii] : &row[ii];
-    };
-    Vec2 sx, sy;
-    const bool have_steps = c.ok && steps(c, at, i, j, &sx, &sy);
-    const int n = subdivision(c, have_steps, sx, sy, omega);
-    if (n == 1 && c.ok) {
-      splat(c, have_steps, sx, sy, omega, l, acc);
-      return;
-    }
-    if (!subdivide(in_grid_.layout(), i, j, n, s)) return;  // lost; the renormalisation restores it
-    sub->resize(n * n);
-    for (int k = 0; k < n * n; ++k) {
-      (*sub)[k].ok = s->ok[k] != 0;
-      if (s->ok[k]) (*sub)[k] = map_direction(s->dir[k]);
-    }
-    auto sub_at = [&](int a, int b) -> const Mapped* {
-      return a < 0 || a >= n || b < 0 || b >= n ? nullptr : &(*sub)[b * n + a];
-    };
-    for (int b = 0; b < n; ++b)
-      for (int a = 0; a < n; ++a) {
-        const Mapped& m = (*sub)[b * n + a];
-        if (!m.ok) continue;
-        Vec2 tx, ty;
-        bool known = steps(m, sub_at, a, b, &tx, &ty);
-        if (!known && have_steps) {
-          tx = sx / n;
-          ty = sy / n;
-          known = true;
-        }
-        splat(m, known, tx, ty, omega * s->share[b * n + a], l, acc);
+void bilinear_gather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
+                     const Mat3& rotation, int workers, Image* out) {
+  const BilinearGather gather(in, in_grid, out_grid, rotation);
+  const int h = out_grid.height();
+  parallel_chunks(h, row_chunk(h, workers), workers, [&](int j0, int j1) {
+    Subcells cells;
+    for (int j = j0; j < j1; ++j)
+      for (int i = 0; i < out_grid.width(); ++i) {
+        Rgb l;
+        if (!(out_grid.solid_angle(i, j) > 0.0) || !gather.pixel(i, j, &cells, &l)) continue;
+        for (int c = 0; c < 3; ++c) out->at(c, i, j) = static_cast<float>(l[c]);
       }
-  }
-
-  // Sub-cells per side for an input pixel whose centre maps to c.
-  int subdivision(const Mapped& c, bool have_steps, const Vec2& sx, const Vec2& sy,
-                  double omega) const {
-    if (!c.ok) return kPartialPixelSubdivision;
-    double extent;  // the pixel's size in output pixels
-    if (have_steps) {
-      extent = std::max(std::abs(sx.x) + std::abs(sy.x), std::abs(sx.y) + std::abs(sy.y));
-    } else {
-      int i, j;
-      out_grid_.containing(c.p.x, c.p.y, &i, &j);
-      const double out_omega = out_grid_.solid_angle(i, j);
-      extent = out_omega > 0.0 ? std::sqrt(omega / out_omega) : 1.0;
-    }
-    const double n = std::ceil(kSplatCellsPerOutputPixel * extent);
-    return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(kMaxSubdivision)));
-  }
-
-  // Spreads energy l·omega and solid angle omega from output point m over its footprint.
-  void splat(const Mapped& m, bool have_steps, const Vec2& sx, const Vec2& sy, double omega,
-             const Rgb& l, Accumulator* acc) const {
-    double rx, ry;  // footprint half sizes (output pixels)
-    if (have_steps) {
-      rx = 0.5 * (std::abs(sx.x) + std::abs(sy.x));
-      ry = 0.5 * (std::abs(sx.y) + std::abs(sy.y));
-    } else {
-      int i, j;
-      out_grid_.containing(m.p.x, m.p.y, &i, &j);
-      const double out_omega = out_grid_.solid_angle(i, j);
-      rx = ry = out_omega > 0.0 ? 0.5 * std::sqrt(omega / out_omega) : 0.5;
-    }
-    rx = std::clamp(rx, 1e-6, kMaxFootprintHalfPx);
-    ry = std::clamp(ry, 1e-6, kMaxFootprintHalfPx);
-    const int x0 = static_cast<int>(std::floor(m.p.x - rx));
-    const int x1 = static_cast<int>(std::floor(m.p.x + rx));
-    const int y0 = static_cast<int>(std::floor(m.p.y - ry));
-    const int y1 = static_cast<int>(std::floor(m.p.y + ry));
-    auto overlap = [](double lo, double hi, int cell) {
-      return std::max(0.0, std::min(hi, cell + 1.0) - std::max(lo, static_cast<double>(cell)));
-    };
-    auto accepted = [&](int x, int y, std::size_t* idx) {
-      if (y < 0 || y >= out_grid_.height()) return false;
-      const int col = out_grid_.column(x);
-      if (col < 0 || out_grid_.region(col, y) != m.region ||
-          !(out_grid_.solid_angle(col, y) > 0.0))
-        return false;
-      *idx = out_grid_.index(col, y);
-      return true;
-    };
-    double total = 0.0;
-    std::size_t idx;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        if (accepted(x, y, &idx))
-          total += overlap(m.p.x - rx, m.p.x + rx, x) * overlap(m.p.y - ry, m.p.y + ry, y);
-    if (!(total > 0.0)) {
-      // The whole footprint fell on other regions or masked pixels: keep it in its own pixel.
-      int i, j;
-      out_grid_.containing(m.p.x, m.p.y, &i, &j);
-      if (!(out_grid_.solid_angle(i, j) > 0.0)) return;
-      add(out_grid_.index(i, j), omega, l, acc);
-      return;
-    }
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        if (accepted(x, y, &idx)) {
-          const double w =
-              overlap(m.p.x - rx, m.p.x + rx, x) * overlap(m.p.y - ry, m.p.y + ry, y);
-          if (w > 0.0) add(idx, omega * w / total, l, acc);
-        }
-  }
-
-  static void add(std::size_t idx, double omega, const Rgb& l, Accumulator* acc) {
-    float* a = acc->data() + 4 * idx;
-    a[0] += static_cast<float>(omega * l[0]);
-    a[1] += static_cast<float>(omega * l[1]);
-    a[2] += static_cast<float>(omega * l[2]);
-    a[3] += static_cast<float>(omega);
-  }
-
-  const Image& in_;
-  const PixelGrid& in_grid_;
-  const PixelGrid& out_grid_;
-  Mat3 rotation_;
-};
+  });
+}
 
 // Σ L·Ω of each channel (L·sr).
 Rgb energy(const Image& image, const PixelGrid& grid, int workers) {
-  const int h = grid.height();
-  std::vector<Rgb> part(worker_count(workers), Rgb{0.0, 0.0, 0.0});
-  parallel_chunks(h, row_chunk(h, part.size()), part.size(), [&](int j0, int j1, int w) {
+  const int h = grid.height(), chunk = row_chunk(h, workers);
+  std::vector<Rgb> part((h + chunk - 1) / chunk, Rgb{0.0, 0.0, 0.0});
+  parallel_chunks(h, chunk, workers, [&](int j0, int j1) {
+    Rgb& sum = part[j0 / chunk];
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i < grid.width(); ++i) {
         const double o = grid.solid_angle(i, j);
-        if (!(o > 0.0)) continue;
-        for (int c = 0; c < 3; ++c) part[w][c] += o * image.plane(c)[grid.index(i, j)];
+        for (int c = 0; c < 3; ++c) sum[c] += o * image.plane(c)[grid.index(i, j)];
       }
   });
   Rgb total{0.0, 0.0, 0.0};
@@ -579,9 +703,8 @@ Rgb energy(const Image& image, const PixelGrid& grid, int workers) {
 }
 
 // Scales each channel of out so that its energy matches `target`.
-// Why: sub-cell shares, footprints and lookups conserve energy only to their quadrature error;
-// one global factor per channel (within a fraction of a percent of 1) makes Σ L·Ω exact without
-// moving energy between regions.
+// Why: the footprints conserve energy only to their quadrature error (below 1e-3 of a region's);
+// one factor per channel makes Σ L·Ω exact without moving energy between regions.
 void renormalise(Image* out, const PixelGrid& grid, const Rgb& target, int workers) {
   const Rgb have = energy(*out, grid, workers);
   for (int c = 0; c < 3; ++c) {
@@ -590,62 +713,6 @@ void renormalise(Image* out, const PixelGrid& grid, const Rgb& target, int worke
     float* p = out->plane(c);
     for (std::size_t k = 0; k < out->pixel_count(); ++k) p[k] *= scale;
   }
-}
-
-// Fills every valid output pixel by gathering.
-void gather_all(const Gatherer& gatherer, const PixelGrid& out_grid, Image* out, int workers) {
-  const int h = out_grid.height();
-  parallel_chunks(h, row_chunk(h, workers), workers, [&](int j0, int j1, int) {
-    Subcells scratch;
-    for (int j = j0; j < j1; ++j)
-      for (int i = 0; i < out_grid.width(); ++i) {
-        Rgb l;
-        if (!(out_grid.solid_angle(i, j) > 0.0) || !gatherer.pixel(i, j, &scratch, &l)) continue;
-        for (int c = 0; c < 3; ++c) out->at(c, i, j) = static_cast<float>(l[c]);
-      }
-  });
-}
-
-// Splats the whole input with `workers` accumulators, then writes L = E / A; output pixels that
-// received nothing (possible where the output is much finer than the input) are gathered.
-void splat_all(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
-               const Mat3& rotation, int workers, Image* out) {
-  const Splatter splatter(in, in_grid, out_grid, rotation);
-  const std::size_t n_out = out_grid.index(0, out_grid.height());
-  const int h_in = in_grid.height();
-  std::vector<Accumulator> acc(std::max(1, std::min(workers, h_in)));
-  for (Accumulator& a : acc) a.assign(4 * n_out, 0.0f);
-  parallel_chunks(h_in, row_chunk(h_in, acc.size()), acc.size(),
-                  [&](int j0, int j1, int w) { splatter.rows(j0, j1, &acc[w]); });
-  const Gatherer gatherer(in, in_grid, out_grid, rotation);
-  const int h = out_grid.height();
-  parallel_chunks(h, row_chunk(h, workers), workers, [&](int j0, int j1, int) {
-    Subcells scratch;
-    for (int j = j0; j < j1; ++j)
-      for (int i = 0; i < out_grid.width(); ++i) {
-        if (!(out_grid.solid_angle(i, j) > 0.0)) continue;
-        const std::size_t idx = out_grid.index(i, j);
-        std::array<double, 4> e{0.0, 0.0, 0.0, 0.0};
-        for (const Accumulator& a : acc)
-          for (int k = 0; k < 4; ++k) e[k] += a[4 * idx + k];
-        Rgb l{0.0, 0.0, 0.0};
-        if (getenv("RS_DUMP")) { static std::mutex mm; std::lock_guard<std::mutex> g(mm); static FILE* f = fopen(getenv("RS_DUMP"), "w"); fprintf(f, "%d %d %.6f\n", i, j, e[3] / out_grid.solid_angle(i, j) - 1); }
-        if (e[3] > 0.0) {
-          for (int c = 0; c < 3; ++c) l[c] = e[c] / e[3];
-        } else if (!gatherer.pixel(i, j, &scratch, &l)) {
-          continue;
-        }
-        for (int c = 0; c < 3; ++c) out->plane(c)[idx] = static_cast<float>(l[c]);
-      }
-  });
-}
-
-// a · b for matrices acting on column vectors.
-Mat3 multiply(const Mat3& a, const Mat3& b) {
-  Mat3 m;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
-  return m;
 }
 
 Mat3 rotation_about(const Vec3& axis, double deg) {
@@ -673,17 +740,10 @@ Image resample(const Image& in, const Layout& in_layout, const Layout& out_layou
 
   const PixelGrid in_grid(in_layout, workers);
   const PixelGrid out_grid(out_layout, workers);
-  const std::size_t buffer_bytes = 4 * sizeof(float) * out.pixel_count();
-  const int splat_workers = static_cast<int>(
-      std::min<std::size_t>(workers, kSplatBufferBudgetBytes / std::max<std::size_t>(1, buffer_bytes)));
-  // Why: splatting costs about max(n_in, 4·n_out) sub-cells and keeps sharp features sharp;
-  // gathering costs about 9·max(n_out, n_in) lookups and interpolates, which suits outputs finer
-  // than the input. Same-size outputs splat, so an identity resample is a copy.
-  if (out_grid.valid_pixels() <= in_grid.valid_pixels() && splat_workers >= 1) {
-    splat_all(in, in_grid, out_grid, opt.rotation, splat_workers, &out);
-  } else {
-    gather_all(Gatherer(in, in_grid, out_grid, opt.rotation), out_grid, &out, workers);
-  }
+  if (out_grid.valid_pixels() >= kUpsamplingRatio * in_grid.valid_pixels())
+    bilinear_gather(in, in_grid, out_grid, opt.rotation, workers, &out);
+  else
+    area_gather(in, in_grid, out_grid, opt.rotation, workers, &out);
   renormalise(&out, out_grid, energy(in, in_grid, workers), workers);
   return out;
 }
@@ -695,8 +755,8 @@ Mat3 rotation_about_up(double deg) {
 }
 
 Mat3 rotation_from_euler(double yaw_deg, double pitch_deg, double roll_deg) {
-  // Why: d_in = R_yaw · R_pitch · R_roll · d_out applies roll first in the output (camera) frame:
-  // the intrinsic yaw–pitch–roll of a camera that turned, then tilted, then rolled.
+  // Why: d_in = R_yaw · R_pitch · R_roll · d_out applies roll first, in the output (camera)
+  // frame: the intrinsic yaw–pitch–roll of a camera that turned, then tilted, then rolled.
   const Mat3 yaw = rotation_about_up(yaw_deg);
   const Mat3 pitch = rotation_about(Vec3(1.0, 0.0, 0.0), pitch_deg);
   const Mat3 roll = rotation_about(Vec3(0.0, 0.0, -1.0), roll_deg);

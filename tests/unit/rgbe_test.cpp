@@ -125,6 +125,44 @@ TEST_F(Rgbe, RoundTripsWithinTheQuantumAtEveryWidth) {
   }
 }
 
+// Large strips are converted on a second thread; the result must not depend on it, and a
+// corrupt row must surface as DataError from that path too.
+TEST_F(Rgbe, TwoThreadDecodingMatchesOneThread) {
+  const int w = 8192, h = 600;  // 32 KiB of scanline a row: a 600-row read takes two rounds
+  Image img(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        img.at(c, x, y) = float((x % 97 == c ? 1e4 : 1.0) * (1 + (x * 7 + y * 13) % 251) * 1e-3);
+  const std::string p = path("big.hdr");
+  write_rgbe(p, img);
+  const auto decode = [&](int threads, int strip) {
+    set_rgbe_threads(threads);
+    auto src = open_rgbe(p);
+    Image out(w, h);
+    for (int y = 0; y < h; y += strip) {
+      const int n = std::min(strip, h - y);
+      const std::size_t at = std::size_t(y) * w;
+      src->read_rows(n, out.plane(0) + at, out.plane(1) + at, out.plane(2) + at);
+    }
+    set_rgbe_threads(0);
+    return out;
+  };
+  const Image one = decode(1, 64);
+  expect_within_rgbe_quantum(img, one);
+  for (int strip : {64, 600}) {
+    const Image two = decode(2, strip);
+    EXPECT_TRUE(std::equal(one.plane(0), one.plane(0) + 3 * one.pixel_count(), two.plane(0)))
+        << "strip " << strip;
+  }
+  Bytes bytes = read_file_bytes(p);
+  bytes.resize(bytes.size() - 1000);
+  const std::string cut = write_bytes("cut.hdr", bytes);
+  set_rgbe_threads(2);
+  expect_data_error(cut, "row 599");
+  set_rgbe_threads(0);
+}
+
 TEST_F(Rgbe, WriterUsesRunsForFlatAreas) {
   Image img(300, 4);
   std::fill(img.plane(0), img.plane(0) + img.pixel_count(), 1.0f);
@@ -132,8 +170,8 @@ TEST_F(Rgbe, WriterUsesRunsForFlatAreas) {
   write_rgbe(p, img);
   // 4 channel records of 3 runs (127 + 127 + 46) at 2 bytes each, plus the 4-byte marker:
   // 28 bytes a row against 1200 flat.
-  const auto header_size = std::uintmax_t{100};
-  EXPECT_LT(fs::file_size(p), header_size + 4 * 28);
+  constexpr std::uintmax_t kHeaderAtMost = 100;  // magic, SOFTWARE, FORMAT, resolution lines
+  EXPECT_LT(fs::file_size(p), kHeaderAtMost + 4 * 28);
   const Image back = read_rgbe(p);
   EXPECT_EQ(back.at(0, 299, 3), radiance_value(128, 129));
   EXPECT_EQ(back.at(1, 0, 0), radiance_value(0, 129));
@@ -262,6 +300,8 @@ TEST_F(Rgbe, ProbeMetadataRoundTrips) {
   img.meta.chromaticities = c;
   img.meta.extra["CAPDATE"] = "2020:01:02 03:04:05";
   img.meta.extra["LATLONG"] = "-33.9 18.4";
+  img.meta.extra["COLORCORR"] = "1 1.1 0.9";
+  img.meta.extra["probe:note"] = "kept";
   img.meta.extra["capDate"] = "not a Radiance key";
   const std::string p = path("probe.hdr");
   write_rgbe(p, img);
@@ -275,6 +315,8 @@ TEST_F(Rgbe, ProbeMetadataRoundTrips) {
   EXPECT_EQ(back.meta.chromaticities, img.meta.chromaticities);
   EXPECT_EQ(back.meta.extra.at("CAPDATE"), "2020:01:02 03:04:05");
   EXPECT_EQ(back.meta.extra.at("LATLONG"), "-33.9 18.4");
+  EXPECT_EQ(back.meta.extra.at("COLORCORR"), "1 1.1 0.9");
+  EXPECT_EQ(back.meta.extra.at("probe:note"), "kept");
   EXPECT_EQ(back.meta.extra.count("capDate"), 0u);
   const Bytes bytes = read_file_bytes(p);
   const std::string head(bytes.begin(), bytes.begin() + 11);

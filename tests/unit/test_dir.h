@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
@@ -11,7 +13,8 @@ namespace probe::testing {
 inline std::string test_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::filesystem::path p = std::filesystem::temp_directory_path() / "probe-unit" /
-                            (std::string(info->test_suite_name()) + "." + info->name());
+                            (std::string(info->test_suite_name()) + "." + info->name() + "." +
+                             std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p.string();

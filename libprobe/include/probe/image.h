@@ -5,8 +5,11 @@
 #include <array>
 #include <cstddef>
 #include <map>
+#include <memory>
+#include <new>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace probe {
@@ -42,10 +45,38 @@ struct ImageMeta {
   std::map<std::string, std::string> extra;
 };
 
+// An allocator whose value-less construct() leaves floats uninitialised, so that a reader can
+// fill a fresh image without first zeroing it (a 16k image is 1.6 GB: zeroing costs ~0.6 s).
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 class Image {
  public:
   Image() = default;
+  // All channels 0.
   Image(int width, int height) { resize(width, height); }
+  // Channels left uninitialised: for code that writes every pixel (readers, resamplers).
+  static Image uninitialized(int width, int height) {
+    Image img;
+    img.width_ = width;
+    img.height_ = height;
+    img.data_.resize(static_cast<std::size_t>(width) * height * 3);
+    return img;
+  }
 
   void resize(int width, int height) {
     width_ = width;
@@ -72,7 +103,7 @@ class Image {
  private:
   int width_ = 0;
   int height_ = 0;
-  std::vector<float> data_;
+  std::vector<float, DefaultInitAllocator<float>> data_;
 };
 
 }  // namespace probe

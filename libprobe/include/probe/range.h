@@ -70,13 +70,14 @@ class RangeAnalysis {
     std::vector<double> weight, lo, hi;
     double zero_weight = 0;
     Histogram();
-    void add(double l, double omega);
+    long bin(double l) const;  // −1 for l ≤ 0
+    void add(long bin, double l, double omega);
     double percentile(double p, double total) const;
   };
   struct Region {
     Histogram hist;
     double min = 1e300, max = 0, min_positive = 1e300, sum_l = 0, sum_omega = 0;
-    void add(double l, double omega);
+    void add(long bin, double l, double omega);
     LuminanceStats stats(double k) const;
   };
   void note_channel_max(float m, bool is_neutral);
@@ -91,6 +92,7 @@ class RangeAnalysis {
   // Exact largest-channel values near the running maximum, with their counts (a few entries:
   // everything below one half-float step of the maximum is pruned).
   std::map<float, std::uint64_t> near_max_;
+  float near_floor_ = 0.0f;  // max_channel − one half-float step
   bool peak_neutral_ = false;
 };
 

@@ -1,6 +1,7 @@
 // Radiance RGBE pictures (.hdr, .pic): our own bounds-checked streaming reader and a
 // Radiance-compatible run-length writer. Pixels are decoded as Radiance's colr_color does,
-// (m + ½)·2^(e−136); EXPOSURE is reported in the metadata, never applied to the pixels.
+// (m + ½)·2^(e−136) (OIIO reads m·2^(e−136), 0.2–0.4 % lower); EXPOSURE is reported in the
+// metadata, never applied to the pixels.
 #pragma once
 
 #include "probe/codec.h"
@@ -28,15 +29,21 @@ namespace probe {
 std::unique_ptr<RowSource> open_rgbe(const std::string& path);
 
 // Writes img to exactly `path` (callers do the temporary-file dance) as `#?RADIANCE`,
-// FORMAT=32-bit_rle_rgbe, with PRIMARIES= when img.meta.chromaticities is set, the probe:*
-// metadata as PROBE_* lines (see open_rgbe) and the extra entries CAPDATE, GMT, LATLONG and
-// PROBE_*. Scanlines 8…32767 pixels wide are new-style RLE (runs of ≥ 4, as Radiance's
-// fwritecolrs), others flat. Negative and NaN values are written as 0; values beyond the RGBE
-// range (≈1.7e38) are clamped to it; pixels whose largest channel is ≤ 1e-32 are written as 0
-// (as Radiance's setcolr).
+// FORMAT=32-bit_rle_rgbe, with PRIMARIES= when img.meta.chromaticities is set, EXPOSURE= when
+// img.meta.radiance_exposure is set and not 1 (the pixels are written unscaled, so it still
+// holds), the probe:* metadata as PROBE_* lines (see open_rgbe) and the meta.extra entries the
+// reader keeps (CAPDATE, GMT, LATLONG, COLORCORR, PROBE_*, probe:*). Scanlines 8…32767
+// pixels wide are new-style RLE (runs of ≥ 4, as Radiance's fwritecolrs), others flat.
+// Negative and NaN values are written as 0; values beyond the RGBE range (≈1.7e38) are clamped
+// to it; pixels whose largest channel is ≤ 1e-32 are written as 0 (as Radiance's setcolr).
 // Throws IoError(kExitCantCreate) when the file cannot be created, IoError(kExitIo) when a
 // write fails.
 void write_rgbe(const std::string& path, const Image& img);
+
+// Threads open_rgbe's readers may use: 1 decodes on the calling thread only; 0 (the default:
+// when the machine has two or more cores) or more lets large strips be converted to float on
+// a second thread while the first decodes. Never more than two.
+void set_rgbe_threads(int threads);
 
 // True when head (the first n bytes of a file) starts with `#?RADIANCE` or `#?RGBE`.
 bool looks_like_rgbe(const unsigned char* head, std::size_t n);

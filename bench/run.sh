@@ -1,0 +1,35 @@
+#!/bin/sh
+# Benchmarks of the readers (foundation issue) and probe-range (issue 3) against
+# `oiiotool --stats` on the same files, side by side. Not a test: run by hand on a quiet machine,
+#   bench/run.sh [BUILD_DIR] [SIZES]
+# and copy the table into bench/README.md. Inputs go to $BENCH_DIR (default /tmp/probe-bench).
+set -eu
+build=${1:-build}
+sizes=${2:-"2048 8192 16384"}
+dir=${BENCH_DIR:-/tmp/probe-bench}
+mkdir -p "$dir"
+tool="$build/apps/probe-range"
+best() {  # best wall time (s) and peak RSS (MB) of 3 runs of "$@"
+  b=999999; m=0
+  for _ in 1 2 3; do
+    /usr/bin/time -f '%e %M' -o "$dir/t" "$@" > /dev/null 2>&1 || true
+    read -r s k < "$dir/t"
+    b=$(awk -v a="$b" -v c="$s" 'BEGIN{print (c < a) ? c : a}')
+    m=$k
+  done
+  echo "$b $((m / 1024))"
+}
+printf 'size\tformat\tbytes\toiiotool_s\toiiotool_MB\tprobe_range_s\tprobe_range_MB\tratio\n'
+for w in $sizes; do
+  for fmt in zip piz dwaa none hdr; do
+    ext=exr; [ "$fmt" = hdr ] && ext=hdr
+    f="$dir/sky_${w}_${fmt}.${ext}"
+    [ -f "$f" ] || "$build/bench/make_probe" "$w" "$fmt" "$f"
+    cat "$f" > /dev/null  # warm cache
+    set -- $(best oiiotool --stats "$f"); o_s=$1; o_m=$2
+    set -- $(best "$tool" -q "$f"); p_s=$1; p_m=$2
+    ratio=$(awk -v a="$p_s" -v b="$o_s" 'BEGIN{printf "%.3f", a / b}')
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "${w}x$((w / 2))" "$fmt" "$(stat -c %s "$f")" \
+      "$o_s" "$o_m" "$p_s" "$p_m" "$ratio"
+  done
+done
