@@ -23,14 +23,9 @@ int main(int argc, char** argv) {
     const probe::Layout layout(probe::LayoutKind::kLatLong, src->width(), src->height());
     probe::PhotometryPass pass(layout, {0.2126729, 0.7151522, 0.0721750});
     const int w = src->width();
-    const int strip = src->preferred_strip();
-    std::vector<float> r(static_cast<std::size_t>(w) * strip), g(r.size()), b(r.size());
-    while (src->next_row() < src->height()) {
-      const int y0 = src->next_row();
-      const int n = std::min(strip, src->height() - y0);
-      src->read_rows(n, r.data(), g.data(), b.data());
-      pass.add_rows(y0, n, r.data(), g.data(), b.data());
-    }
+    probe::for_each_strip(*src, [&](int y0, int n, const float* r, const float* g, const float* b) {
+      pass.add_rows(y0, n, r, g, b);
+    });
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);

@@ -98,15 +98,9 @@ Row analyse(const Options& o, const std::string& path) {
   std::string weights_source;
   const auto weights = probe_luminance_weights(src->meta(), c.colorspace, &weights_source);
   RangeAnalysis analysis(layout, weights, o.plateau_pixels, src->meta().pixel_type == "half");
-  const int w = src->width();
-  const int strip = std::max(1, src->preferred_strip());
-  std::vector<float> r(static_cast<std::size_t>(w) * strip), g(r.size()), b(r.size());
-  while (src->next_row() < src->height()) {
-    const int y0 = src->next_row();
-    const int n = std::min(strip, src->height() - y0);
-    src->read_rows(n, r.data(), g.data(), b.data());
-    analysis.add_rows(y0, n, r.data(), g.data(), b.data());
-  }
+  for_each_strip(*src, [&](int y0, int n, const float* r, const float* g, const float* b) {
+    analysis.add_rows(y0, n, r, g, b);
+  });
   const ImageMeta& meta = src->meta();
   NitsChoice nits;
   try {

@@ -21,9 +21,13 @@ RangeAnalysis::Histogram::Histogram() {
 
 long RangeAnalysis::Histogram::bin(double l) const {
   if (!(l > 0.0)) return -1;
-  const double pos = (std::log2(l) - kMinExp) * kBinsPerOctave;
-  const long n = static_cast<long>(weight.size());
-  return std::clamp(static_cast<long>(pos), 0L, n - 1);
+  // Why frexp and not log2: 1/64 of the mantissa range per bin is as good for percentiles (each
+  // bin keeps its extremes) and costs a few bit operations instead of a log per pixel.
+  int e = 0;
+  const double f = std::frexp(l, &e);  // l = f · 2^e, f in [0.5, 1)
+  const long b = static_cast<long>(e - 1 - kMinExp) * kBinsPerOctave +
+                 static_cast<long>((2.0 * f - 1.0) * kBinsPerOctave);
+  return std::clamp(b, 0L, static_cast<long>(weight.size()) - 1);
 }
 
 void RangeAnalysis::Histogram::add(long b, double l, double omega) {
@@ -36,8 +40,8 @@ void RangeAnalysis::Histogram::add(long b, double l, double omega) {
   hi[b] = std::max(hi[b], l);
 }
 
-// Why: exact sorting would need every pixel in memory (1 GB at 16k); a 1/64-octave histogram
-// holds the answer to within 1.1 % in the worst case and exactly whenever the percentile falls in
+// Why: exact sorting would need every pixel in memory (1 GB at 16k); a histogram of 64 bins per
+// octave holds the answer to within 1.6 % in the worst case and exactly whenever the percentile falls in
 // a bin holding one value (uniform and two-level maps, plateaus), which the tests rely on.
 double RangeAnalysis::Histogram::percentile(double p, double total) const {
   if (total <= 0.0) return 0.0;

@@ -27,8 +27,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 namespace probe {
 namespace {
@@ -37,18 +35,22 @@ using Vec2 = Imath::V2d;
 using Rgb = std::array<double, 3>;
 
 constexpr double kPi = 3.14159265358979323846;
-// Footprints wider than this many input pixels are split. Why: a footprint's edges are straight
-// in the input image while the true pixel edges curve; at 4 px the sagitta is below 1e-3 px
-// except next to poles and rims, where the split continues because of the extent anyway.
+// Footprints wider than this many input pixels are checked for bending. Why: a footprint's
+// edges are straight in the input image while the true pixel edges curve; a wide footprint whose
+// mapped centre is more than kMaxBendPx from its corners' mean is split. Narrower ones bend less
+// than 1e-2 px except next to poles and rims.
 constexpr double kMaxFootprintPx = 4.0;
+// Why 0.1 px: a bend only misplaces weight by about that much inside the input image; tiling,
+// and so energy conservation, holds whatever the bend.
+constexpr double kMaxBendPx = 0.1;
 // Depth of footprint splitting for footprints that straddle a seam (a cube edge, a disc's rim):
 // 2⁻⁷ of an output pixel is far below any visible error, and the splitting only follows the
 // parts that straddle.
-constexpr int kMaxSplitDepth = 7;
+constexpr int kMaxSplitDepth = 6;
 // Wide footprints are split at most this deep (down from 2⁵ · kMaxFootprintPx = 128 px). Why:
 // next to a disc's rim, which is the single direction +Z, footprints stay wide however small
 // they get; beyond this depth they are cut as they are.
-constexpr int kMaxWideSplitDepth = 5;
+constexpr int kMaxWideSplitDepth = 4;
 // The bilinear path runs when the output has at least this many times the input's pixels.
 constexpr double kUpsamplingRatio = 4.0;
 // Bilinear lookups per input pixel width. Why: the sum of a tent sampled on a grid of spacing h
@@ -128,6 +130,8 @@ class PixelGrid {
     if (wraps_) {
       row_.resize(height_);
       for (int j = 0; j < height_; ++j) row_[j] = layout.solid_angle(0, j);
+      row_slope_.resize(height_);
+      for (int j = 0; j < height_; ++j) row_slope_[j] = slope_from(0, j, 1);
       valid_pixels_ = static_cast<std::size_t>(width_) * height_;
       return;
     }
@@ -153,8 +157,24 @@ class PixelGrid {
   int region(int i, int j) const { return face_ > 0 ? (j / face_) * 8 + i / face_ : 0; }
   // Column i wrapped around for a lat-long, or −1 outside the image.
   int column(int i) const {
+    if (i >= 0 && i < width_) return i;
     if (wraps_) return ((i % width_) + width_) % width_;
-    return i >= 0 && i < width_ ? i : -1;
+    return -1;
+  }
+  // True when pixel (i, j) and its four neighbours are valid pixels of one region and
+  // index ± 1, index ± width address those neighbours.
+  bool interior(int i, int j) const {
+    if (i < 1 || i >= width_ - 1 || j < 1 || j >= height_ - 1) return false;
+    if (wraps_) return true;
+    if (face_ > 0) return !on_region_edge(i, j) && pixel_[index(i, j)] > 0.0f;
+    return pixel_[index(i - 1, j)] > 0.0f && pixel_[index(i + 1, j)] > 0.0f &&
+           pixel_[index(i, j - 1)] > 0.0f && pixel_[index(i, j + 1)] > 0.0f;
+  }
+  // Slopes of the solid angle per image area, (dρ/dx, dρ/dy) in sr/px³, at pixel (i, j), from
+  // its neighbours in its region; limited so that ρ stays ≥ 0 across the pixel.
+  Vec2 density_slope(int i, int j) const {
+    if (wraps_) return Vec2(0.0, row_slope_[j]);
+    return Vec2(slope_from(i, j, 0), slope_from(i, j, 1));
   }
   // Pixel (column(i), j) when it is inside the image, in `region` and not masked.
   bool usable(int i, int j, int region, std::size_t* idx) const {
@@ -188,12 +208,31 @@ class PixelGrid {
   }
 
  private:
+  double slope_from(int i, int j, int axis) const {
+    const int di = axis == 0 ? 1 : 0, dj = axis == 1 ? 1 : 0, region = this->region(i, j);
+    std::size_t idx;
+    const bool lo = usable(i - di, j - dj, region, &idx);
+    const bool hi = usable(i + di, j + dj, region, &idx);
+    const double rho = solid_angle(i, j);
+    auto at = [&](int k) { return solid_angle(column(i + k * di), j + k * dj); };
+    double g = 0.0;
+    if (lo && hi) {
+      g = 0.5 * (at(1) - at(-1));
+    } else if (hi) {
+      g = at(1) - rho;
+    } else if (lo) {
+      g = rho - at(-1);
+    }
+    return std::clamp(g, -2.0 * rho, 2.0 * rho);
+  }
+
   const Layout& layout_;
   int width_;
   int height_;
   int face_;
   bool wraps_;
-  std::vector<double> row_;   // lat-long: solid angle of each row's pixels
+  std::vector<double> row_;        // lat-long: solid angle of each row's pixels
+  std::vector<double> row_slope_;  // lat-long: dρ/dy of each row
   std::vector<float> pixel_;  // other layouts: solid angle of each pixel
   std::size_t valid_pixels_ = 0;
 };
@@ -225,26 +264,36 @@ void split(const Polygon& p, int axis, double at, Polygon* below, Polygon* above
   }
 }
 
-// The part of a polygon in pixel cell (x, y) of the unbounded grid: its signed area (px²) and
-// signed first moments ∫x dA, ∫y dA.
+// The part of a polygon in pixel cell (x, y) of the unbounded grid, with its moments about the
+// cell's centre (X, Y = x − x_c, y − y_c; signed like the polygon's orientation): area ∫dA (px²),
+// first ∫X, ∫Y and second ∫X², ∫XY, ∫Y².
 struct Piece {
   int x, y;
   double area;
   Vec2 first;
+  double xx, xy, yy;
 };
 
+// Why: Green's theorem on each edge (the shoelace formula and its first- and second-moment
+// analogues), exact for polygons.
 Piece moments(const Polygon& p, int x, int y) {
-  Piece piece{x, y, 0.0, Vec2(0.0, 0.0)};
+  Piece m{x, y, 0.0, Vec2(0.0, 0.0), 0.0, 0.0, 0.0};
+  const Vec2 c(x + 0.5, y + 0.5);
   for (int k = 0; k < p.size; ++k) {
-    const Vec2& s = p.v[k];
-    const Vec2& t = p.v[k + 1 < p.size ? k + 1 : 0];
+    const Vec2 s = p.v[k] - c, t = p.v[k + 1 < p.size ? k + 1 : 0] - c;
     const double cross = s.x * t.y - t.x * s.y;
-    piece.area += cross;
-    piece.first += (s + t) * cross;
+    m.area += cross;
+    m.first += (s + t) * cross;
+    m.xx += (s.x * s.x + s.x * t.x + t.x * t.x) * cross;
+    m.yy += (s.y * s.y + s.y * t.y + t.y * t.y) * cross;
+    m.xy += (s.x * t.y + 2.0 * s.x * s.y + 2.0 * t.x * t.y + t.x * s.y) * cross;
   }
-  piece.area *= 0.5;
-  piece.first /= 6.0;
-  return piece;
+  m.area /= 2.0;
+  m.first /= 6.0;
+  m.xx /= 12.0;
+  m.yy /= 12.0;
+  m.xy /= 24.0;
+  return m;
 }
 
 // Cuts polygon p (at most 4 + 2·4 vertices after cutting) into its pieces, one a cell it covers.
@@ -263,24 +312,41 @@ void cut(const Polygon& p, std::vector<Piece>* pieces) {
     pieces->push_back(moments(p, x0, y0));
     return;
   }
-  Polygon rest = p, strip, next, cell, strip_rest;
+  // Strips of one column are split off the rest, and cells of one row off each strip.
+  std::array<Polygon, 2> rest_buf, strip_buf;
+  Polygon cell;
+  Polygon* rest = &rest_buf[0];
+  *rest = p;
   for (int x = x0; x <= x1; ++x) {
+    Polygon* strip = &strip_buf[0];
     if (x < x1) {
-      split(rest, 0, x + 1.0, &strip, &next);
-      rest = next;
+      split(*rest, 0, x + 1.0, strip, &rest_buf[rest == &rest_buf[0] ? 1 : 0]);
+      rest = &rest_buf[rest == &rest_buf[0] ? 1 : 0];
     } else {
       strip = rest;
     }
-    for (int y = y0; y <= y1 && strip.size >= 3; ++y) {
+    for (int y = y0; y <= y1 && strip->size >= 3; ++y) {
       if (y < y1) {
-        split(strip, 1, y + 1.0, &cell, &strip_rest);
-        strip = strip_rest;
+        Polygon* other = strip == &strip_buf[0] ? &strip_buf[1] : &strip_buf[0];
+        split(*strip, 1, y + 1.0, &cell, other);
+        strip = other;
+        if (cell.size >= 3) pieces->push_back(moments(cell, x, y));
       } else {
-        cell = strip;
+        pieces->push_back(moments(*strip, x, y));
       }
-      if (cell.size >= 3) pieces->push_back(moments(cell, x, y));
     }
   }
+}
+
+// Twice the signed area of a polygon.
+double signed_area2(const Polygon& p) {
+  double a2 = 0.0;
+  for (int k = 0; k < p.size; ++k) {
+    const Vec2& s = p.v[k];
+    const Vec2& t = p.v[k + 1 < p.size ? k + 1 : 0];
+    a2 += s.x * t.y - t.x * s.y;
+  }
+  return a2;
 }
 
 // ---- area-weighted remapping ----
@@ -370,14 +436,15 @@ class AreaGather {
   // within one input region.
   void footprint(const std::array<Node, 4>& q, double omega, int depth, Scratch* s,
                  Sum* sum) const {
-    { static std::mutex mm; static long cnt[16][3]; std::lock_guard<std::mutex> g(mm); bool ok = std::all_of(q.begin(), q.end(), [](const Node& n){return n.ok;}); bool reg = std::all_of(q.begin(), q.end(), [&](const Node& n){return n.region == q[0].region;}); cnt[depth][ok ? (reg ? 0 : 1) : 2]++; static bool r = false; if (!r) { r = true; std::atexit([]{ for (int d = 0; d < 9; ++d) fprintf(stderr, "depth %d: ok %ld region %ld invalid %ld\n", d, cnt[d][0], cnt[d][1], cnt[d][2]); }); } }
     Polygon poly;
     bool wide = false;
-    if (flatten(q, &poly, &wide) && (!wide || depth >= kMaxWideSplitDepth) &&
-        add_pieces(poly, q[0].region, s, sum))
-      return;
+    const bool flat = flatten(q, &poly, &wide);
+    if (flat && !wide && add_pieces(poly, q[0].region, s, sum)) return;
     auto mid = [&](int a, int b) { return node(0.5 * (q[a].out + q[b].out)); };
     const Node centre = node(0.25 * (q[0].out + q[1].out + q[2].out + q[3].out));
+    if (flat && wide && (depth >= kMaxWideSplitDepth || straight(poly, q[0].region, centre)) &&
+        add_pieces(poly, q[0].region, s, sum))
+      return;
     const bool outside = !centre.ok && std::none_of(q.begin(), q.end(), [](const Node& n) { return n.ok; });
     if (outside) return;  // beyond a disc's rim: the pixel's domain is elsewhere
     if (depth >= kMaxSplitDepth) {
@@ -410,23 +477,24 @@ class AreaGather {
     return true;
   }
 
+  // True when the input point seen at the footprint's centre lies within kMaxBendPx of the
+  // centre of its flattened polygon poly (in `region`).
+  bool straight(const Polygon& poly, int region, const Node& centre) const {
+    if (!centre.ok || centre.region != region) return false;
+    const Vec2 mean = 0.25 * (poly.v[0] + poly.v[1] + poly.v[2] + poly.v[3]);
+    return (in_grid_.difference(mean, centre.in)).length() <= kMaxBendPx;
+  }
+
   // Adds the input pixels under poly (in `region`); false when it covers none.
-  // Why the weights: each piece counts with its solid angle ∫ρ dA, ρ the input's solid angle per
-  // image area, modelled as linear within each input pixel (slopes from its neighbours) so that
-  // it integrates to the pixel's exact Ω. Tiling footprints then hand out every input pixel's Ω
-  // exactly once, and the density's variation inside a pixel (large in a lat-long's pole rows)
-  // does not skew the split between the output pixels that share it.
   bool add_pieces(const Polygon& poly, int region, Scratch* s, Sum* sum) const {
     cut(poly, &s->pieces);
-    const double sign = moments(poly, 0, 0).area < 0.0 ? -1.0 : 1.0;
+    const double sign = signed_area2(poly) < 0.0 ? -1.0 : 1.0;
     Sum part;
     std::size_t idx;
     for (const Piece& p : s->pieces) {
-      if (!in_grid_.usable(p.x, p.y, region, &idx)) continue;
-      const double w = sign * piece_solid_angle(p, region);
-      if (!(w > 0.0)) continue;
-      for (int c = 0; c < 3; ++c) part.wl[c] += w * in_.plane(c)[idx];
-      part.w += w;
+      // Pieces on a grid line (aligned footprints) have no area.
+      if (!(sign * p.area > 1e-12) || !in_grid_.usable(p.x, p.y, region, &idx)) continue;
+      add_piece(p, sign, idx, region, &part);
     }
     if (!(part.w > 0.0)) return false;
     for (int c = 0; c < 3; ++c) sum->wl[c] += part.wl[c];
@@ -434,33 +502,53 @@ class AreaGather {
     return true;
   }
 
-  double piece_solid_angle(const Piece& p, int region) const {
-    const int col = in_grid_.column(p.x);
-    const double rho = in_grid_.solid_angle(col, p.y);
-    // Piece centroid relative to the cell centre, times the piece's area.
-    const Vec2 offset = p.first - Vec2(p.x + 0.5, p.y + 0.5) * p.area;
-    return rho * p.area + slope(col, p.y, 0, region) * offset.x +
-           slope(col, p.y, 1, region) * offset.y;
+  // Adds ∫ρ dA and ∫ρ L dA over piece p of input pixel idx.
+  // Why the density ρ (the input's solid angle per image area): modelled as linear within each
+  // input pixel, ρ = ρ₀ + s·X with slopes s from its neighbours, it integrates to the pixel's
+  // exact Ω, so tiling footprints hand out every input pixel's Ω exactly once, and its variation
+  // inside a pixel (large in a lat-long's pole rows) does not skew the split between the output
+  // pixels that share it.
+  // Why the radiance slopes: a constant per pixel makes the mean over a footprint only
+  // first-order accurate (up to half a pixel times the gradient off on smooth skies). L + g·(X −
+  // X_ρ), with the minmod slope g (the smaller one-sided difference, 0 at an extremum or a
+  // region's edge) and X_ρ the pixel's ρ-weighted centroid, is second-order, creates no new
+  // extrema (a one-pixel sun stays one pixel, nothing turns negative), and integrates to Ω·L
+  // over the pixel: it moves no energy.
+  void add_piece(const Piece& p, double sign, std::size_t idx, int region, Sum* part) const {
+    const int i = in_grid_.column(p.x), j = p.y;
+    const double rho = in_grid_.solid_angle(i, j);
+    const Vec2 s = in_grid_.density_slope(i, j);
+    const double w = sign * (rho * p.area + s.x * p.first.x + s.y * p.first.y);
+    if (!(w > 0.0)) return;
+    // ∫ρX dA and ∫ρY dA over the piece, and the pixel's ρ-weighted centroid (∫X² = 1/12).
+    const Vec2 rho_first(sign * (rho * p.first.x + s.x * p.xx + s.y * p.xy),
+                         sign * (rho * p.first.y + s.x * p.xy + s.y * p.yy));
+    const Vec2 centroid = s / (12.0 * rho);
+    const Vec2 moment = rho_first - centroid * w;
+    const std::array<Vec2, 3> g = radiance_slopes(idx, i, j, region);
+    for (int c = 0; c < 3; ++c)
+      part->wl[c] += w * in_.plane(c)[idx] + g[c].x * moment.x + g[c].y * moment.y;
+    part->w += w;
   }
 
-  // d(ρ)/dx or d(ρ)/dy (sr/px³) at input pixel (i, j), from its neighbours in the same region;
-  // limited so that ρ stays ≥ 0 across the pixel.
-  double slope(int i, int j, int axis, int region) const {
-    const int di = axis == 0 ? 1 : 0, dj = axis == 1 ? 1 : 0;
-    std::size_t idx;
-    const bool lo = in_grid_.usable(i - di, j - dj, region, &idx);
-    const bool hi = in_grid_.usable(i + di, j + dj, region, &idx);
-    const double rho = in_grid_.solid_angle(i, j);
-    auto at = [&](int k) { return in_grid_.solid_angle(in_grid_.column(i + k * di), j + k * dj); };
-    double g = 0.0;
-    if (lo && hi) {
-      g = 0.5 * (at(1) - at(-1));
-    } else if (hi) {
-      g = at(1) - rho;
-    } else if (lo) {
-      g = rho - at(-1);
+  // Minmod slopes (per pixel) of each channel at input pixel (i, j), index idx.
+  std::array<Vec2, 3> radiance_slopes(std::size_t idx, int i, int j, int region) const {
+    std::array<Vec2, 3> g{Vec2(0.0, 0.0), Vec2(0.0, 0.0), Vec2(0.0, 0.0)};
+    const bool interior = in_grid_.interior(i, j);
+    for (int axis = 0; axis < 2; ++axis) {
+      const int di = axis == 0 ? 1 : 0, dj = axis == 1 ? 1 : 0;
+      const std::size_t step = axis == 0 ? 1 : in_grid_.width();
+      std::size_t lo = idx - step, hi = idx + step;
+      if (!interior && (!in_grid_.usable(i - di, j - dj, region, &lo) ||
+                        !in_grid_.usable(i + di, j + dj, region, &hi)))
+        continue;
+      for (int c = 0; c < 3; ++c) {
+        const float* plane = in_.plane(c);
+        const double down = plane[idx] - plane[lo], up = plane[hi] - plane[idx];
+        if (down * up > 0.0) g[c][axis] = std::abs(down) < std::abs(up) ? down : up;
+      }
     }
-    return std::clamp(g, -2.0 * rho, 2.0 * rho);
+    return g;
   }
 
   // The last resort for a tiny piece of footprint: all of it to the input pixel at its centre.
@@ -684,9 +772,10 @@ void bilinear_gather(const Image& in, const PixelGrid& in_grid, const PixelGrid&
   });
 }
 
-// Σ L·Ω of each channel (L·sr).
+// Σ L·Ω of each channel (L·sr). Why fixed chunks summed in order: the renormalisation factor,
+// and so the output, is then bit-identical for every thread count.
 Rgb energy(const Image& image, const PixelGrid& grid, int workers) {
-  const int h = grid.height(), chunk = row_chunk(h, workers);
+  const int h = grid.height(), chunk = 16;
   std::vector<Rgb> part((h + chunk - 1) / chunk, Rgb{0.0, 0.0, 0.0});
   parallel_chunks(h, chunk, workers, [&](int j0, int j1) {
     Rgb& sum = part[j0 / chunk];

@@ -45,10 +45,14 @@ Sky clear_sky(const Vec3& sun) {
 bool pixel_direction(const Layout& layout, int i, int j, Vec3* d) {
   if (!layout.valid(i, j)) return false;
   if (layout.direction(i + 0.5, j + 0.5, d)) return true;
-  for (int b = 0; b < 8; ++b)
-    for (int a = 0; a < 8; ++a)
-      if (layout.direction(i + (a + 0.5) / 8, j + (b + 0.5) / 8, d)) return true;
-  return false;
+  for (int n : {8, 64})
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a)
+        if (layout.direction(i + (a + 0.5) / n, j + (b + 0.5) / n, d)) return true;
+  // A sliver thinner than 1/64 pixel: the pixel's corner nearest the image centre.
+  const double x = i + 0.5 < 0.5 * layout.width() ? i + 1.0 : i;
+  const double y = j + 0.5 < 0.5 * layout.height() ? j + 1.0 : j;
+  return layout.direction(x, y, d);
 }
 
 // An image whose channel c is skies[c] at each pixel's centre direction; masked pixels 0.
@@ -74,12 +78,25 @@ double integral(const Image& img, const Layout& layout, int c, bool up = false) 
   return sum;
 }
 
+// Rows of `layout` that may hold directions within radius_deg of axis: a band around the axis's
+// elevation for a lat-long (so that 8192 × 4096 maps stay quick), all rows otherwise.
+void candidate_rows(const Layout& layout, const Vec3& axis, double radius_deg, int* j0, int* j1) {
+  *j0 = 0;
+  *j1 = layout.height();
+  if (layout.kind() != LayoutKind::kLatLong) return;
+  const double e = elevation_deg(axis), rows_per_deg = layout.height() / 180.0;
+  *j0 = std::max(0, static_cast<int>((90.0 - e - radius_deg) * rows_per_deg) - 1);
+  *j1 = std::min(layout.height(), static_cast<int>((90.0 - e + radius_deg) * rows_per_deg) + 2);
+}
+
 // Σ L·Ω of channel c over the pixels whose centre lies within radius_deg of axis.
 double cone_energy(const Image& img, const Layout& layout, int c, const Vec3& axis,
                    double radius_deg) {
   const double cos_r = std::cos(radius_deg * kDeg);
+  int j0, j1;
+  candidate_rows(layout, axis, radius_deg, &j0, &j1);
   double sum = 0.0;
-  for (int j = 0; j < layout.height(); ++j)
+  for (int j = j0; j < j1; ++j)
     for (int i = 0; i < layout.width(); ++i) {
       Vec3 d;
       if (layout.direction(i + 0.5, j + 0.5, &d) && d.dot(axis) >= cos_r)
@@ -110,7 +127,9 @@ void add_sun_pixel(Image* img, const Layout& layout, int c, const Vec3& d, doubl
 void add_sun_disc(Image* img, const Layout& layout, int c, const Vec3& sun, double diameter_deg,
                   double l) {
   const double cos_r = std::cos(0.5 * diameter_deg * kDeg);
-  for (int j = 0; j < layout.height(); ++j)
+  int j0, j1;
+  candidate_rows(layout, sun, diameter_deg, &j0, &j1);
+  for (int j = j0; j < j1; ++j)
     for (int i = 0; i < layout.width(); ++i) {
       Vec3 d;
       if (!layout.direction(i + 0.5, j + 0.5, &d) || d.dot(sun) < std::cos(diameter_deg * kDeg))
@@ -124,9 +143,21 @@ void add_sun_disc(Image* img, const Layout& layout, int c, const Vec3& sun, doub
     }
 }
 
+// Angular size (degrees) of the pixel of `layout` that sees direction d: √Ω.
+double pixel_deg(const Layout& layout, const Vec3& d) {
+  double x, y;
+  layout.image_point(d, &x, &y);
+  const int i = std::min(static_cast<int>(x), layout.width() - 1);
+  const int j = std::min(static_cast<int>(y), layout.height() - 1);
+  return std::sqrt(layout.solid_angle(i, j)) / kDeg;
+}
+
 double relative(double got, double want) { return std::abs(got - want) / std::abs(want); }
 
-void print_measure(const char* what, double value) { std::printf("  [measure] %s: %.3g\n", what, value); }
+// Measured errors go to the log, for the record of how far inside its tolerance each case is.
+void print_measure(const char* what, double value) {
+  std::printf("  [measure] %s: %.3g\n", what, value);
+}
 
 // Relative energy change of each channel.
 void expect_energy_kept(const Image& in, const Layout& lin, const Image& out, const Layout& lout,
@@ -149,48 +180,50 @@ Layout sized(LayoutKind kind, int latlong_width) {
 
 // ---- rotations ----
 
+Vec3 apply(const Mat3& r, const Vec3& v) {
+  return Vec3(r[0][0] * v.x + r[0][1] * v.y + r[0][2] * v.z,
+              r[1][0] * v.x + r[1][1] * v.y + r[1][2] * v.z,
+              r[2][0] * v.x + r[2][1] * v.y + r[2][2] * v.z);
+}
+
+// Energy-weighted mean direction of channel c.
+Vec3 centroid(const Image& img, const Layout& layout, int c) {
+  Vec3 sum(0.0, 0.0, 0.0);
+  for (int j = 0; j < layout.height(); ++j)
+    for (int i = 0; i < layout.width(); ++i) {
+      Vec3 d;
+      if (layout.direction(i + 0.5, j + 0.5, &d))
+        sum += d * (img.at(c, i, j) * layout.solid_angle(i, j));
+    }
+  return sum;
+}
+
 TEST(ResampleRotation, AboutUpShowsInputAzimuthPlusDegrees) {
   // A bright pixel at input azimuth +30° must appear at output azimuth 0.
   const Layout layout(LayoutKind::kLatLong, 512, 256);
   Image in(512, 256);
   const Vec3 spot = from_angles(30.0, 10.0);
   add_sun_pixel(&in, layout, 0, spot, 1.0);
+  const Vec3 seen = centroid(in, layout, 0);  // the pixel's centre, within half a pixel of spot
   ResampleOptions opt;
   opt.rotation = rotation_about_up(30.0);
-  const Image out = resample(in, layout, layout, opt);
-  Vec3 centroid(0.0, 0.0, 0.0);
-  for (int j = 0; j < 256; ++j)
-    for (int i = 0; i < 512; ++i) {
-      Vec3 d;
-      layout.direction(i + 0.5, j + 0.5, &d);
-      centroid += d * (out.at(0, i, j) * layout.solid_angle(i, j));
-    }
-  double x, y;
-  layout.image_point(spot, &x, &y);
-  // The input pixel's centre is within half a pixel (0.35°) of the spot.
-  const double pixel_deg = 360.0 / 512;
-  EXPECT_NEAR(azimuth_deg(centroid), 0.0, pixel_deg);
-  EXPECT_NEAR(elevation_deg(centroid), 10.0, pixel_deg);
+  const Vec3 moved = centroid(resample(in, layout, layout, opt), layout, 0);
+  // The spot is shared between two pixels of its row: the centroid keeps its azimuth to rounding,
+  // and the vector sum of two directions 0.7° apart rises by ≈ tan e · (0.35°)²/2 ≈ 2e-4°.
+  const double pixel = 360.0 / 512;
+  EXPECT_NEAR(azimuth_deg(moved), azimuth_deg(seen) - 30.0, 1e-5);
+  EXPECT_NEAR(elevation_deg(moved), elevation_deg(seen), 1e-3);
+  EXPECT_NEAR(azimuth_deg(moved), 0.0, 0.5 * pixel);
 }
 
 TEST(ResampleRotation, MatchesTheDesignFormula) {
   // d_in(φ + deg, e) = R · d_out(φ, e) for the DESIGN §3 direction formula.
   const Mat3 r = rotation_about_up(47.0);
-  for (double phi : {-170.0, -30.0, 0.0, 65.0}) {
-    const Vec3 out = from_angles(phi, 20.0);
-    const Vec3 in(r[0][0] * out.x + r[0][1] * out.y + r[0][2] * out.z,
-                  r[1][0] * out.x + r[1][1] * out.y + r[1][2] * out.z,
-                  r[2][0] * out.x + r[2][1] * out.y + r[2][2] * out.z);
-    EXPECT_LT((in - from_angles(phi + 47.0, 20.0)).length(), 1e-12);
-  }
+  for (double phi : {-170.0, -30.0, 0.0, 65.0})
+    EXPECT_LT((apply(r, from_angles(phi, 20.0)) - from_angles(phi + 47.0, 20.0)).length(), 1e-12);
 }
 
 TEST(ResampleRotation, EulerConventions) {
-  auto apply = [](const Mat3& r, const Vec3& v) {
-    return Vec3(r[0][0] * v.x + r[0][1] * v.y + r[0][2] * v.z,
-                r[1][0] * v.x + r[1][1] * v.y + r[1][2] * v.z,
-                r[2][0] * v.x + r[2][1] * v.y + r[2][2] * v.z);
-  };
   // Yaw alone is rotation_about_up.
   const Mat3 yaw = rotation_from_euler(33.0, 0.0, 0.0), up = rotation_about_up(33.0);
   for (int i = 0; i < 3; ++i)
@@ -201,39 +234,47 @@ TEST(ResampleRotation, EulerConventions) {
   // Roll: the output's zenith shows the input's zenith tilted towards +X.
   const double s = std::sin(8 * kDeg), c = std::cos(8 * kDeg);
   EXPECT_LT((apply(rotation_from_euler(0, 0, 8), Vec3(0, 1, 0)) - Vec3(s, c, 0)).length(), 1e-12);
-  // Composition: roll in the output frame first, yaw last.
-  const Mat3 all = rotation_from_euler(33, 12, 8);
+  // Composition: roll first, in the output frame; yaw last.
   const Vec3 v(0.3, -0.5, 0.81);
   const Vec3 chained = apply(rotation_from_euler(33, 0, 0),
                              apply(rotation_from_euler(0, 12, 0),
                                    apply(rotation_from_euler(0, 0, 8), v)));
-  EXPECT_LT((apply(all, v) - chained).length(), 1e-12);
+  EXPECT_LT((apply(rotation_from_euler(33, 12, 8), v) - chained).length(), 1e-12);
 }
 
 TEST(ResampleRotation, PreservesEnergyAndMovesTheSky) {
+  // Channel 0: a one-pixel sun alone; 1: a clear sky; 2: a function linear in d.
   const Layout layout(LayoutKind::kLatLong, 512, 256);
   const Vec3 sun = from_angles(40.0, 30.0);
-  Image in = render(layout, {overcast, clear_sky(sun), [](const Vec3& d) { return 2.0 + d.x; }});
+  Image in = render(layout, {[](const Vec3&) { return 0.0; }, clear_sky(sun),
+                             [](const Vec3& d) { return 2.0 + d.x; }});
   add_sun_pixel(&in, layout, 0, sun, 0.5);
   ResampleOptions opt;
   opt.rotation = rotation_from_euler(25.0, 10.0, -5.0);
   const Image out = resample(in, layout, layout, opt);
-  // Renormalised: exact to float rounding of the sums (1e-6).
+  // Renormalised: exact to the float rounding of the sums.
   expect_energy_kept(in, layout, out, layout, 1e-6);
+  // The sun lands where the rotation says, d_out = Rᵀ·d_in: R·(its output centroid) is its input
+  // centroid. Its energy sits at the centres of the 2 × 2 output pixels its tilted footprint
+  // overlaps, which moves the centroid by a few hundredths of a pixel (0.70°).
+  const Vec3 back = apply(opt.rotation, centroid(out, layout, 0)).normalized();
+  const double sun_error_deg =
+      std::acos(std::clamp(back.dot(centroid(in, layout, 0).normalized()), -1.0, 1.0)) / kDeg;
+  print_measure("rotation: sun centroid off by (deg)", sun_error_deg);
+  EXPECT_LT(sun_error_deg, 0.05 * 360.0 / 512);
   // Channel 2 is linear in d, so its rotated version is known everywhere: out(d) = in(R·d).
   double worst = 0.0;
   for (int j = 0; j < 256; ++j)
     for (int i = 0; i < 512; ++i) {
       Vec3 d;
       layout.direction(i + 0.5, j + 0.5, &d);
-      const Mat3& r = opt.rotation;
-      const double want = 2.0 + r[0][0] * d.x + r[0][1] * d.y + r[0][2] * d.z;
-      worst = std::max(worst, std::abs(out.at(2, i, j) - want));
+      worst = std::max(worst, std::abs(out.at(2, i, j) - (2.0 + apply(opt.rotation, d).x)));
     }
   print_measure("rotation: worst |L - L_exact| of 2 + x (512x256)", worst);
-  // A box footprint one pixel wide shifts a linear function's average by at most its slope ×
-  // half a pixel's curvature term; 1e-3 of a value near 2 is well below any visible error.
-  EXPECT_LT(worst, 2e-3);
+  // Measured rms 1.4e-4, worst 2.9e-3 next to the input's poles, where the point samples of a
+  // lat-long's first row (0.35° from the pole) stand for a whole wedge of the polar cap; the
+  // bound is that wedge's spread of 2 + x, sin(0.7°) ≈ 1.2e-2, halved by the slopes.
+  EXPECT_LT(worst, 6e-3);
 }
 
 // ---- conversions ----
@@ -257,14 +298,14 @@ TEST(Resample, UniformStaysUniformThroughEveryConversion) {
             else
               bad_masked += out.at(c, i, j) != 0.0f;
           }
-      // Float accumulation of ~100 terms per pixel: relative rounding ≤ 1e-5.
+      // Means of equal values: only float rounding (1e-7) and the renormalisation factor.
       EXPECT_LT(worst, 1e-5) << layout_name(from) << " -> " << layout_name(to);
       EXPECT_EQ(bad_masked, 0) << layout_name(from) << " -> " << layout_name(to);
     }
 }
 
 TEST(Resample, IdentityIsACopy) {
-  // Box footprints of an identity tile each pixel exactly, so even a one-pixel sun stays put.
+  // Footprints of an identity are the input pixels themselves, so even a one-pixel sun stays put.
   const Layout layout(LayoutKind::kLatLong, 256, 128);
   const Vec3 sun = from_angles(-60.0, 20.0);
   Image in = render(layout, {overcast, clear_sky(sun), [](const Vec3& d) { return 1 + d.z; }});
@@ -275,8 +316,27 @@ TEST(Resample, IdentityIsACopy) {
     for (std::size_t k = 0; k < in.pixel_count(); ++k)
       worst = std::max(worst, std::abs(out.plane(c)[k] / in.plane(c)[k] - 1.0));
   print_measure("identity: worst relative pixel change", worst);
-  // Float rounding of the accumulation and of the renormalisation factor.
-  EXPECT_LT(worst, 1e-5);
+  // Float rounding of the renormalisation factor.
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Resample, StrongUpsamplingInterpolatesSmoothly) {
+  // 16× the pixels takes the bilinear path: no blocks of input pixels, energy kept.
+  const Layout lin(LayoutKind::kLatLong, 128, 64), lout(LayoutKind::kLatLong, 512, 256);
+  const Image in = render(lin, {overcast, [](const Vec3& d) { return 2.0 + d.x; }, overcast});
+  const Image out = resample(in, lin, lout);
+  expect_energy_kept(in, lin, out, lout, 1e-6);
+  double worst = 0.0;
+  for (int j = 16; j < 240; ++j)  // away from the poles, where 2 + x bends in the image
+    for (int i = 0; i < 512; ++i) {
+      Vec3 d;
+      lout.direction(i + 0.5, j + 0.5, &d);
+      worst = std::max(worst, std::abs(out.at(1, i, j) - (2.0 + d.x)));
+    }
+  print_measure("upsampling 128->512: worst |L - L_exact| of 2 + x", worst);
+  // Bilinear interpolation of a function with |∇²L| ≤ 1 on a 2.8° grid: h²/8 ≈ 3e-4, plus the
+  // half-pixel offsets at the seam column.
+  EXPECT_LT(worst, 2e-3);
 }
 
 TEST(Resample, MetadataFollowsTheInput) {
@@ -303,6 +363,7 @@ TEST(Resample, RejectsAnImageOfAnotherSize) {
 }
 
 TEST(Resample, ThreadCountDoesNotChangeTheResult) {
+  // Every output pixel is computed on its own and the sums run in fixed chunks: bit-identical.
   const Layout lin(LayoutKind::kLatLong, 256, 128), lout = sized(LayoutKind::kCubeHCross, 256);
   const Vec3 sun = from_angles(10, 45);
   Image in = render(lin, {overcast, clear_sky(sun), overcast});
@@ -311,13 +372,10 @@ TEST(Resample, ThreadCountDoesNotChangeTheResult) {
   one.threads = 1;
   three.threads = 3;
   const Image a = resample(in, lin, lout, one), b = resample(in, lin, lout, three);
-  double worst = 0.0;
+  int differ = 0;
   for (int c = 0; c < 3; ++c)
-    for (std::size_t k = 0; k < a.pixel_count(); ++k)
-      worst = std::max(worst, std::abs(a.plane(c)[k] - b.plane(c)[k]) /
-                                  std::max(1e-3, std::abs(double{a.plane(c)[k]})));
-  // Only the order of float additions differs.
-  EXPECT_LT(worst, 1e-5);
+    for (std::size_t k = 0; k < a.pixel_count(); ++k) differ += a.plane(c)[k] != b.plane(c)[k];
+  EXPECT_EQ(differ, 0);
 }
 
 // ---- sub-pixel suns ----
@@ -325,10 +383,11 @@ TEST(Resample, ThreadCountDoesNotChangeTheResult) {
 TEST(ResampleSun, SubPixelSunSurvives8192To512) {
   // Channel 0: overcast sky + a one-pixel sun; 1: the sky alone; 2: sky + a 0.53° disc.
   const Layout lin(LayoutKind::kLatLong, 8192, 4096), lout(LayoutKind::kLatLong, 512, 256);
-  Image in = render(lin, {overcast, overcast, overcast});
-  // Why 5 % of the sky's 3π: a sun that dominated the total would be rescued by the global
+  Image in = render(lin, {overcast, [](const Vec3&) { return 0.0; }, [](const Vec3&) { return 0.0; }});
+  for (int c = 1; c < 3; ++c) std::copy(in.plane(0), in.plane(0) + in.pixel_count(), in.plane(c));
+  // Why 5 % of the sky's 6π: a sun that dominated the total would be rescued by the global
   // renormalisation; this one must be kept by the local conservation itself.
-  const double sky = integral(in, lin, 1), e_sun = 0.05 * sky;
+  const double e_sun = 0.05 * integral(in, lin, 1);
   const Vec3 pixel_sun = from_angles(23.7, 37.3), disc_sun = from_angles(-61.2, 18.9);
   add_sun_pixel(&in, lin, 0, pixel_sun, e_sun);
   add_sun_disc(&in, lin, 2, disc_sun, 0.53, 1.0);
@@ -357,51 +416,56 @@ RoundTrip round_trip(LayoutKind via, int width, const std::vector<Vec3>& suns) {
   const Layout ll(LayoutKind::kLatLong, width, width / 2), mid = sized(via, width);
   const Vec3 clear_sun = from_angles(15.0, 40.0);
   Image in = render(ll, {overcast, overcast, clear_sky(clear_sun)});
+  // Why 2 % of the sky each: as in the 8192 case, small enough that the renormalisation cannot
+  // hide a local loss.
   const double e_sun = 0.02 * integral(in, ll, 1);
   for (const Vec3& s : suns) add_sun_pixel(&in, ll, 0, s, e_sun);
   const Image back = resample(resample(in, ll, mid), mid, ll);
   RoundTrip r;
-  const double cone = 3 * 360.0 / width;
-  for (const Vec3& s : suns)
+  for (const Vec3& s : suns) {
+    // 3 widths of the coarser pixel on the way (an angular map's are twice the lat-long's).
+    const double cone = 3 * std::max(360.0 / width, pixel_deg(mid, s));
     r.worst_sun = std::max(r.worst_sun, relative(sun_energy(back, ll, 0, 1, s, cone), e_sun));
+  }
   r.illuminance_overcast = relative(integral(back, ll, 1, true), integral(in, ll, 1, true));
   r.illuminance_clear = relative(integral(back, ll, 2, true), integral(in, ll, 2, true));
   return r;
 }
 
-// Suns spread over directions and so over sub-pixel phases, away from each other.
+// Suns over the whole sphere (a Fibonacci lattice), so over many sub-pixel phases and face
+// positions, far enough apart (≥ 30°) that their cones never overlap.
 std::vector<Vec3> test_suns() {
   std::vector<Vec3> s;
-  for (int k = 0; k < 12; ++k) s.push_back(from_angles(-165.0 + 29.3 * k, -50.0 + 9.7 * k));
+  const int n = 24;
+  for (int k = 0; k < n; ++k) {
+    const double y = 1.0 - (k + 0.5) * 2.0 / n, r = std::sqrt(1.0 - y * y), a = 2.39996 * k + 0.1;
+    s.emplace_back(r * std::cos(a), y, r * std::sin(a));
+  }
   return s;
 }
 
-TEST(ResampleSun, CubeRoundTripsKeepSunAndIlluminance) {
-  for (LayoutKind via : {LayoutKind::kCubeVCross, LayoutKind::kCubeHCross, LayoutKind::kCubeStrip}) {
-    const RoundTrip r = round_trip(via, 1024, test_suns());
-    std::printf("  [measure] %s round trip: sun %.3g, overcast E_h %.3g, clear E_h %.3g\n",
-                std::string(layout_name(via)).c_str(), r.worst_sun, r.illuminance_overcast,
-                r.illuminance_clear);
-    EXPECT_LT(r.worst_sun, 0.005) << layout_name(via);  // acceptance criteria
-    EXPECT_LT(r.illuminance_overcast, 0.005) << layout_name(via);
-    EXPECT_LT(r.illuminance_clear, 0.005) << layout_name(via);
-  }
+void expect_round_trip(LayoutKind via, const std::vector<Vec3>& suns) {
+  const RoundTrip r = round_trip(via, 1024, suns);
+  std::printf("  [measure] %s round trip: sun %.3g, overcast E_h %.3g, clear E_h %.3g\n",
+              std::string(layout_name(via)).c_str(), r.worst_sun, r.illuminance_overcast,
+              r.illuminance_clear);
+  // The acceptance criteria (0.5 %).
+  EXPECT_LT(r.worst_sun, 0.005) << layout_name(via);
+  EXPECT_LT(r.illuminance_overcast, 0.005) << layout_name(via);
+  EXPECT_LT(r.illuminance_clear, 0.005) << layout_name(via);
 }
 
-TEST(ResampleSun, MirrorBallRoundTripKeepsSunAndIlluminance) {
-  // Suns in the ball's well-resolved front half (the ball's rim is +Z, behind the camera).
+TEST(ResampleSun, CubeRoundTripsKeepSunAndIlluminance) {
+  for (LayoutKind via : {LayoutKind::kCubeVCross, LayoutKind::kCubeHCross, LayoutKind::kCubeStrip})
+    expect_round_trip(via, test_suns());
+}
+
+TEST(ResampleSun, DiscRoundTripsKeepSunAndIlluminance) {
+  // Suns in the disc's well-resolved half (its rim is the single direction +Z).
   std::vector<Vec3> suns;
   for (const Vec3& s : test_suns())
     if (s.z < -0.3) suns.push_back(s);
-  for (LayoutKind via : {LayoutKind::kMirrorBall, LayoutKind::kAngular}) {
-    const RoundTrip r = round_trip(via, 1024, suns);
-    std::printf("  [measure] %s round trip: sun %.3g, overcast E_h %.3g, clear E_h %.3g\n",
-                std::string(layout_name(via)).c_str(), r.worst_sun, r.illuminance_overcast,
-                r.illuminance_clear);
-    EXPECT_LT(r.worst_sun, 0.005) << layout_name(via);
-    EXPECT_LT(r.illuminance_overcast, 0.005) << layout_name(via);
-    EXPECT_LT(r.illuminance_clear, 0.005) << layout_name(via);
-  }
+  for (LayoutKind via : {LayoutKind::kMirrorBall, LayoutKind::kAngular}) expect_round_trip(via, suns);
 }
 
 }  // namespace

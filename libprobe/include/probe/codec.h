@@ -4,6 +4,7 @@
 
 #include "probe/image.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -39,5 +40,13 @@ struct WriteOptions {
 
 // Reads every remaining row of src into a whole image (meta copied).
 Image read_all(RowSource& src);
+
+// Streams the remaining rows of src through fn, a strip at a time, double-buffered: the next
+// strip decodes on a second thread while fn works on this one. fn(y0, n, r, g, b) gets planar
+// rows y0 … y0+n−1. Errors from either side propagate; the reader never outruns fn by more than
+// one strip, so memory stays at two strips.
+void for_each_strip(RowSource& src,
+                    const std::function<void(int y0, int n, const float* r, const float* g,
+                                             const float* b)>& fn);
 
 }  // namespace probe
