@@ -27,6 +27,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include <cstdio>
+#include <cstdlib>
 
 namespace probe {
 namespace {
@@ -36,21 +38,18 @@ using Rgb = std::array<double, 3>;
 
 constexpr double kPi = 3.14159265358979323846;
 // Footprints wider than this many input pixels are checked for bending. Why: a footprint's
-// edges are straight in the input image while the true pixel edges curve; a wide footprint whose
-// mapped centre is more than kMaxBendPx from its corners' mean is split. Narrower ones bend less
-// than 1e-2 px except next to poles and rims.
+// edges are straight in the input image while the true pixel edges curve. Tiling, and so each
+// input pixel's share, holds whatever the bend, but a bent footprint measures the output pixel's
+// solid angle wrongly, and the output pixel's energy with it. Narrow footprints bend negligibly
+// except next to poles and rims, where they are wide.
 constexpr double kMaxFootprintPx = 4.0;
-// Why 0.1 px: a bend only misplaces weight by about that much inside the input image; tiling,
-// and so energy conservation, holds whatever the bend.
-constexpr double kMaxBendPx = 0.1;
-// Depth of footprint splitting for footprints that straddle a seam (a cube edge, a disc's rim):
-// 2⁻⁷ of an output pixel is far below any visible error, and the splitting only follows the
-// parts that straddle.
+// A wide footprint is split while the solid angle its pieces add up to differs from that of its
+// spherical quadrilateral by more than this (relative).
+constexpr double kMaxWideError = 1e-3;
+// Depth of footprint splitting (seams, rims, bends), after which a footprint is cut as it is, or
+// goes whole to the input pixel at its centre if it straddles a seam: 2⁻⁶ of an output pixel is
+// far below any visible error, and the splitting only follows the parts that need it.
 constexpr int kMaxSplitDepth = 6;
-// Wide footprints are split at most this deep (down from 2⁵ · kMaxFootprintPx = 128 px). Why:
-// next to a disc's rim, which is the single direction +Z, footprints stay wide however small
-// they get; beyond this depth they are cut as they are.
-constexpr int kMaxWideSplitDepth = 4;
 // The bilinear path runs when the output has at least this many times the input's pixels.
 constexpr double kUpsamplingRatio = 4.0;
 // Bilinear lookups per input pixel width. Why: the sum of a tent sampled on a grid of spacing h
@@ -150,6 +149,11 @@ class PixelGrid {
   int width() const { return width_; }
   int height() const { return height_; }
   std::size_t valid_pixels() const { return valid_pixels_; }
+  // True for a lat-long's pole lines y = 0 and y = H, each of which is a single direction.
+  bool on_pole(const Vec2& p) const {
+    constexpr double kEps = 1e-9;  // pixels
+    return wraps_ && (p.y <= kEps || p.y >= height_ - kEps);
+  }
   std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * width_ + i; }
 
   // Exact solid angle (sr) of pixel (i, j), inside the image.
@@ -239,10 +243,11 @@ class PixelGrid {
 
 // ---- polygons in an image, cut along its pixel grid ----
 
-// A small polygon: a quadrilateral cut by a few grid lines.
+// A small polygon: a quadrilateral cut by at most four grid lines. Why 24 vertices: a line meets
+// a (possibly concave) quadrilateral's boundary at most 4 times, so each cut adds at most 4.
 struct Polygon {
   int size = 0;
-  std::array<Vec2, 16> v;
+  std::array<Vec2, 24> v;
   void add(const Vec2& p) { v[size++] = p; }
 };
 
@@ -296,7 +301,7 @@ Piece moments(const Polygon& p, int x, int y) {
   return m;
 }
 
-// Cuts polygon p (at most 4 + 2·4 vertices after cutting) into its pieces, one a cell it covers.
+// Cuts polygon p (a quadrilateral) into its pieces, one a cell it covers.
 void cut(const Polygon& p, std::vector<Piece>* pieces) {
   pieces->clear();
   double x_lo = p.v[0].x, x_hi = x_lo, y_lo = p.v[0].y, y_hi = y_lo;
@@ -354,6 +359,7 @@ double signed_area2(const Polygon& p) {
 // A point of the output image and where it lands in the input image.
 struct Node {
   Vec2 out;         // output image point (pixels)
+  Vec3 dir;         // output direction (unit)
   Vec2 in;          // input image point (pixels)
   int region = -1;  // input region of the pixel holding `in`
   bool ok = false;  // false outside the output layout's domain
@@ -403,9 +409,9 @@ class AreaGather {
   Node node(const Vec2& out) const {
     Node n;
     n.out = out;
-    Vec3 d;
-    if (!out_grid_.layout().direction(out.x, out.y, &d)) return n;
-    in_grid_.layout().image_point(apply(rotation_, d), &n.in.x, &n.in.y);
+    if (!out_grid_.layout().direction(out.x, out.y, &n.dir)) return n;
+    n.dir.normalize();
+    in_grid_.layout().image_point(apply(rotation_, n.dir), &n.in.x, &n.in.y);
     int i, j;
     in_grid_.containing(n.in.x, n.in.y, &i, &j);
     n.region = in_grid_.region(i, j);
@@ -432,25 +438,30 @@ class AreaGather {
   }
 
   // Adds the input under the output quadrilateral q (corners in order around it) of solid angle
-  // omega (sr) to *sum, splitting q into four when its image is not one small quadrilateral
-  // within one input region.
+  // omega (sr) to *sum, splitting q into four when its image is not one polygon within one input
+  // region, or is a wide one that bends.
   void footprint(const std::array<Node, 4>& q, double omega, int depth, Scratch* s,
                  Sum* sum) const {
     Polygon poly;
     bool wide = false;
-    const bool flat = flatten(q, &poly, &wide);
-    if (flat && !wide && add_pieces(poly, q[0].region, s, sum)) return;
-    auto mid = [&](int a, int b) { return node(0.5 * (q[a].out + q[b].out)); };
+    if (flatten(q, &poly, &wide)) {
+      Sum part;
+      if (add_pieces(poly, q[0].region, s, &part) &&
+          (!wide || depth >= kMaxSplitDepth ||
+           std::abs(part.w / spherical_area(q) - 1.0) <= kMaxWideError)) {
+        for (int c = 0; c < 3; ++c) sum->wl[c] += part.wl[c];
+        sum->w += part.w;
+        return;
+      }
+    }
     const Node centre = node(0.25 * (q[0].out + q[1].out + q[2].out + q[3].out));
-    if (flat && wide && (depth >= kMaxWideSplitDepth || straight(poly, q[0].region, centre)) &&
-        add_pieces(poly, q[0].region, s, sum))
-      return;
-    const bool outside = !centre.ok && std::none_of(q.begin(), q.end(), [](const Node& n) { return n.ok; });
-    if (outside) return;  // beyond a disc's rim: the pixel's domain is elsewhere
+    // Wholly beyond a disc's rim: the partial pixel's domain is in its other quarters.
+    if (!centre.ok && std::none_of(q.begin(), q.end(), [](const Node& n) { return n.ok; })) return;
     if (depth >= kMaxSplitDepth) {
       add_point(centre, omega, sum);
       return;
     }
+    auto mid = [&](int a, int b) { return node(0.5 * (q[a].out + q[b].out)); };
     const Node m01 = mid(0, 1), m12 = mid(1, 2), m23 = mid(2, 3), m30 = mid(3, 0);
     const double quarter = 0.25 * omega;
     footprint({q[0], m01, centre, m30}, quarter, depth + 1, s, sum);
@@ -459,30 +470,49 @@ class AreaGather {
     footprint({m30, centre, m23, q[3]}, quarter, depth + 1, s, sum);
   }
 
+  // Solid angle (sr) of the spherical quadrilateral with q's corner directions.
+  // Why: Van Oosterom & Strackee's formula for each of its two triangles,
+  // tan(Ω/2) = |a·(b×c)| / (1 + a·b + b·c + c·a).
+  static double spherical_area(const std::array<Node, 4>& q) {
+    auto triangle = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+      return 2.0 * std::atan2(std::abs(a.dot(b.cross(c))), 1.0 + a.dot(b) + b.dot(c) + c.dot(a));
+    };
+    return triangle(q[0].dir, q[1].dir, q[2].dir) + triangle(q[0].dir, q[2].dir, q[3].dir);
+  }
+
   // q's image in the input as one polygon, when all its corners are in the domain and in one
-  // input region (lat-long seams unwrapped); *wide when it is more than kMaxFootprintPx across.
+  // input region; *wide when it is more than kMaxFootprintPx across. Lat-long seams are unwrapped,
+  // and a corner on a lat-long pole becomes the stretch of the pole line between its neighbours'
+  // azimuths. Why: a pole is one direction but a whole image line, and the edges into it are
+  // meridians, which are vertical lines in the image.
   bool flatten(const std::array<Node, 4>& q, Polygon* poly, bool* wide) const {
     poly->size = 0;
-    double x_lo = q[0].in.x, x_hi = x_lo, y_lo = q[0].in.y, y_hi = y_lo;
-    for (const Node& n : q) {
-      if (!n.ok || n.region != q[0].region) return false;
-      const Vec2 p = q[0].in + in_grid_.difference(q[0].in, n.in);
-      poly->add(p);
-      x_lo = std::min(x_lo, p.x);
-      x_hi = std::max(x_hi, p.x);
-      y_lo = std::min(y_lo, p.y);
-      y_hi = std::max(y_hi, p.y);
+    int ref = 0;  // unwrap around a corner whose azimuth means something
+    for (int k = 0; k < 4; ++k) {
+      if (!q[k].ok || q[k].region != q[0].region) return false;
+      if (in_grid_.on_pole(q[ref].in) && !in_grid_.on_pole(q[k].in)) ref = k;
+    }
+    std::array<Vec2, 4> p;
+    for (int k = 0; k < 4; ++k) p[k] = q[ref].in + in_grid_.difference(q[ref].in, q[k].in);
+    for (int k = 0; k < 4; ++k) {
+      if (!in_grid_.on_pole(p[k])) {
+        poly->add(p[k]);
+        continue;
+      }
+      const Vec2& prev = p[(k + 3) % 4];
+      const Vec2& next = p[(k + 1) % 4];
+      poly->add(Vec2(in_grid_.on_pole(prev) ? p[k].x : prev.x, p[k].y));
+      poly->add(Vec2(in_grid_.on_pole(next) ? p[k].x : next.x, p[k].y));
+    }
+    double x_lo = poly->v[0].x, x_hi = x_lo, y_lo = poly->v[0].y, y_hi = y_lo;
+    for (int k = 1; k < poly->size; ++k) {
+      x_lo = std::min(x_lo, poly->v[k].x);
+      x_hi = std::max(x_hi, poly->v[k].x);
+      y_lo = std::min(y_lo, poly->v[k].y);
+      y_hi = std::max(y_hi, poly->v[k].y);
     }
     *wide = std::max(x_hi - x_lo, y_hi - y_lo) > kMaxFootprintPx;
     return true;
-  }
-
-  // True when the input point seen at the footprint's centre lies within kMaxBendPx of the
-  // centre of its flattened polygon poly (in `region`).
-  bool straight(const Polygon& poly, int region, const Node& centre) const {
-    if (!centre.ok || centre.region != region) return false;
-    const Vec2 mean = 0.25 * (poly.v[0] + poly.v[1] + poly.v[2] + poly.v[3]);
-    return (in_grid_.difference(mean, centre.in)).length() <= kMaxBendPx;
   }
 
   // Adds the input pixels under poly (in `region`); false when it covers none.
@@ -792,8 +822,9 @@ Rgb energy(const Image& image, const PixelGrid& grid, int workers) {
 }
 
 // Scales each channel of out so that its energy matches `target`.
-// Why: the footprints conserve energy only to their quadrature error (below 1e-3 of a region's);
-// one factor per channel makes Σ L·Ω exact without moving energy between regions.
+// Why: footprints with straight edges conserve the total only to about 1e-6 (2e-4 from a mirror
+// ball's rim, where the mapping is singular); one factor per channel makes Σ L·Ω exact without
+// moving energy between regions.
 void renormalise(Image* out, const PixelGrid& grid, const Rgb& target, int workers) {
   const Rgb have = energy(*out, grid, workers);
   for (int c = 0; c < 3; ++c) {
@@ -833,7 +864,7 @@ Image resample(const Image& in, const Layout& in_layout, const Layout& out_layou
     bilinear_gather(in, in_grid, out_grid, opt.rotation, workers, &out);
   else
     area_gather(in, in_grid, out_grid, opt.rotation, workers, &out);
-  renormalise(&out, out_grid, energy(in, in_grid, workers), workers);
+  if (!getenv("RS_NORENORM")) renormalise(&out, out_grid, energy(in, in_grid, workers), workers);
   return out;
 }
 

@@ -460,6 +460,14 @@ TEST(ResampleSun, CubeRoundTripsKeepSunAndIlluminance) {
     expect_round_trip(via, test_suns());
 }
 
+TEST(ResampleSun, SunsOnCubeSeamsKeepTheirEnergy) {
+  // Exactly on the front/right edge, on a corner, and at the top face's centre (a lat-long's
+  // pole): where footprints straddle faces or wrap round a pole.
+  const double h = 1.0 / std::sqrt(2.0), t = 1.0 / std::sqrt(3.0);
+  expect_round_trip(LayoutKind::kCubeVCross,
+                    {Vec3(h, 0.0, -h), Vec3(t, t, -t), Vec3(0.0, 1.0, 0.0), Vec3(-t, -t, t)});
+}
+
 TEST(ResampleSun, DiscRoundTripsKeepSunAndIlluminance) {
   // Suns in the disc's well-resolved half (its rim is the single direction +Z).
   std::vector<Vec3> suns;

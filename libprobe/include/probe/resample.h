@@ -15,7 +15,7 @@ struct ResampleOptions {
   // The input direction seen at each output direction: d_in = rotation · d_out (world frame,
   // column vectors). Identity: no rotation.
   Mat3 rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  int threads = 0;  // 0: one per core
+  int threads = 0;  // 0: one per core; the result is bit-identical for every count
 };
 
 // Output image in out_layout (its size included); metadata copied from in, layout name updated
