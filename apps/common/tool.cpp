@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <iostream>
 #include <new>
 
@@ -60,7 +61,10 @@ Layout CommonOptions::resolve_layout(const std::string& path, int width, int hei
 }
 
 double CommonOptions::resolve_orientation(const ImageMeta& meta) const {
-  if (orientation_deg) return *orientation_deg;
+  if (orientation_deg) {
+    if (!std::isfinite(*orientation_deg)) throw UsageError("--orientation must be a finite number of degrees");
+    return *orientation_deg;
+  }
   if (meta.orientation_deg) return *meta.orientation_deg;
   return 0.0;
 }

@@ -69,6 +69,8 @@ int convert(const Options& o) {
   const cli::CommonOptions& c = o.common;
   cli::set_verbosity(c.quiet, c.verbose);
   set_io_threads(c.threads);
+  if (!std::isfinite(o.rotate_deg) || !std::isfinite(o.preview_exposure))
+    throw UsageError("--rotate-deg and --preview-exposure must be finite numbers");
   if (o.output != "-" && same_file(o.input, o.output) && !o.in_place)
     throw UsageError("output is the input file; add --in-place to overwrite it", o.output);
   const std::string out_ext = o.output == "-" ? "exr" : extension_of(o.output);

@@ -29,6 +29,8 @@ cli_test(convert.metadata-travels RC 0
 
 cli_test(convert.calibrate-lux RC 0 CMD "${C} ${SAMPLE} --calibrate-lux 20000 --json -o a.exr"
   STDOUT "\"nits_rule\":\"calibrate-lux\".*\"horizontal_illuminance_lux_in\":(19999\\.9|20000)")
+cli_test(convert.nan-option RC 64 CMD "${C} ${SAMPLE} --rotate-deg nan -o a.exr" STDERR "finite"
+  CHECK "${NO_LEFTOVERS}")
 cli_test(convert.nits-conflict RC 64 CMD "${C} ${SAMPLE} --calibrate-lux 2 --nits-per-unit 3 -o a.exr"
   STDERR "give one" CHECK "${NO_LEFTOVERS}")
 
