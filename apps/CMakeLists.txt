@@ -15,3 +15,4 @@ endfunction()
 
 probe_tool(probe-convert)
 probe_tool(probe-range)
+probe_tool(probe-sky)

@@ -16,6 +16,7 @@ namespace {
 std::string g_name = "probe";
 bool g_quiet = false;
 bool g_verbose = false;
+std::vector<std::string> g_args;
 
 }  // namespace
 
@@ -111,7 +112,10 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets) {
   }
 }
 
+const std::vector<std::string>& command_line() { return g_args; }
+
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  g_args.assign(argv + (argc > 0 ? 1 : 0), argv + argc);
   app.set_version_flag("--version", std::string(app.get_name()) + " " + kVersion);
   set_tool_name(app.get_name());
   try {

@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace probe::cli {
 
@@ -52,6 +53,8 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets);
 
 // Parses argv and runs body; returns the exit status (DESIGN §6). Never lets an exception out.
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+// The arguments run() was given (without the program name), for lights' history.
+const std::vector<std::string>& command_line();
 
 // Diagnostics on stderr, prefixed with the tool's name.
 void set_tool_name(const std::string& name);
