@@ -112,7 +112,9 @@ int run_sky(const Options& o) {
     Light sun_light;
     sun_light.kind = "sun";
     sun_light.direction = sun;
-    azimuth_elevation_deg(sun, &sun_light.azimuth_deg, &sun_light.elevation_deg);
+    double unused = 0.0;
+    azimuth_elevation_deg(sun, &sun_light.azimuth_deg, &unused);  // wrapped into (−180°, 180°]
+    sun_light.elevation_deg = o.sun_elevation_deg;
     sun_light.illuminance_lux = e_dn;
     const auto wts = luminance_weights(Chromaticities{});
     const double y = wts[0] * spec.sun_rgb[0] + wts[1] * spec.sun_rgb[1] + wts[2] * spec.sun_rgb[2];

@@ -29,5 +29,6 @@ endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/convert.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/range.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sky.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/shared_probes.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/man.cmake)
