@@ -75,6 +75,8 @@ int convert(const Options& o) {
     throw UsageError("output is the input file; add --in-place to overwrite it", o.output);
   const std::string out_ext = o.output == "-" ? "exr" : extension_of(o.output);
   const bool preview = out_ext == "png" || out_ext == "jpg" || out_ext == "jpeg";
+  if (preview && (o.colorspace_out || o.float_out))
+    throw UsageError("a preview is display-referred: --colorspace-out and --float do not apply", o.output);
   AtomicOutput out(o.output);  // fails now (73) rather than after the work
 
   PixelCensus census;
@@ -92,6 +94,8 @@ int convert(const Options& o) {
     throw DataError(o.input, e.what());
   }
 
+  const std::string colorspace_in =
+      c.colorspace ? *c.colorspace : img.meta.colorspace.value_or("lin_rec709");
   const LayoutKind to = o.to ? parse_layout(*o.to) : in_layout.kind();
   int ow = 0, oh = 0;
   if (!o.to && !o.width) {
@@ -122,7 +126,6 @@ int convert(const Options& o) {
   result.meta.nits_per_unit = nits.nits_per_unit;
   const PhotometryPass after = measure(result, out_layout, weights);
 
-  std::string colorspace_in = c.colorspace ? *c.colorspace : img.meta.colorspace.value_or("lin_rec709");
   std::vector<std::string> notes;
   if (preview) {
     PreviewOptions po;

@@ -83,3 +83,11 @@ cli_test(convert.output-is-input RC 64 SETUP "cp ${SAMPLE} in.hdr"
   CMD "${C} in.hdr -o in.hdr" STDERR "--in-place" CHECK "cmp in.hdr ${SAMPLE}")
 cli_test(convert.in-place RC 0 SETUP "cp ${SAMPLE} in.hdr"
   CMD "${C} in.hdr --in-place -o in.hdr" STDOUT "latlong" CHECK "${NO_LEFTOVERS}")
+# Colour spaces: to ACEScg and back keeps the illuminance (why 1e-4: two half-float roundings);
+# the file says what it holds (chromaticities), and a preview refuses scene-referred options.
+cli_test(convert.colorspace-roundtrip RC 0
+  CMD "${C} ${SAMPLE} --json -o a.exr > a.json && ${C} a.exr --colorspace-out acescg -o c.exr && ${C} c.exr --colorspace-out lin_rec709 -o d.exr && ${C} d.exr --json -o e.exr > e.json && ${C} c.exr --json -o f.exr"
+  STDOUT "\"luminance_weights_source\":\"file chromaticities\""
+  CHECK "sh ${CMAKE_CURRENT_SOURCE_DIR}/rel.sh $(sed 's/.*horizontal_illuminance_lux_in.:\\([0-9.e+-]*\\).*/\\1/' e.json) $(sed 's/.*horizontal_illuminance_lux_in.:\\([0-9.e+-]*\\).*/\\1/' a.json) 0.0001")
+cli_test(convert.preview-refuses-colorspace-out RC 64 CMD "${C} ${SAMPLE} --colorspace-out acescg -o p.png"
+  STDERR "display-referred" CHECK "${NO_LEFTOVERS}")
