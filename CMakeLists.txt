@@ -20,7 +20,7 @@ find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 # OpenColorIO installs its CMake config where find_package cannot see it (build-notes §2.2).
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
-pkg_check_modules(DEFLATE IMPORTED_TARGET libdeflate)
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_program(POD2MAN pod2man REQUIRED)
 find_program(PODCHECKER podchecker)
 

@@ -1,6 +1,7 @@
 #include "probe/exr_io.h"
 
 #include "probe/error.h"
+#include "exr_core_reader.h"
 
 #include <Iex.h>
 #include <ImfChannelList.h>
@@ -273,7 +274,11 @@ void set_exr_threads(int threads) {
 
 std::unique_ptr<RowSource> open_exr(const std::string& path, int part) {
   try {
-    return std::make_unique<ExrSource>(path, part);
+    auto src = std::make_unique<ExrSource>(path, part);
+    // Why: ZIP / ZIPS scanline files decode ~2.5x faster through the core API and libdeflate;
+    // ExrCoreReader::open gives nullptr when it does not apply or PROBE_EXR_CORE=0.
+    if (auto core = ExrCoreReader::open(path, part, src->meta())) return core;
+    return src;
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {

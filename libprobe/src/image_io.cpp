@@ -125,6 +125,18 @@ CheckedSource::~CheckedSource() {
   if (!stdin_copy_.empty()) ::unlink(stdin_copy_.c_str());
 }
 
+namespace {
+
+// True when every value is finite and ≥ 0: the common case, checked with a loop the compiler
+// vectorises (no branches), so clean strips cost a fraction of the per-value census below.
+bool all_clean(const float* p, std::size_t count) {
+  bool ok = true;
+  for (std::size_t i = 0; i < count; ++i) ok &= (p[i] >= 0.0f) & (p[i] <= 3.4028235e38f);
+  return ok;
+}
+
+}  // namespace
+
 void CheckedSource::read_rows(int n, float* r, float* g, float* b) {
   const int y0 = next_row_;
   inner_->read_rows(n, r, g, b);
@@ -132,6 +144,7 @@ void CheckedSource::read_rows(int n, float* r, float* g, float* b) {
   const std::size_t count = static_cast<std::size_t>(n) * width_;
   float* planes[3] = {r, g, b};
   for (float* p : planes) {
+    if (!srgb_decode_ && all_clean(p, count)) continue;
     for (std::size_t i = 0; i < count; ++i) {
       float v = p[i];
       if (!std::isfinite(v)) {
