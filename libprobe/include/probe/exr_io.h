@@ -11,7 +11,9 @@
 namespace probe {
 
 // Opens part `part` of an EXR file (part < 0: the first part with R, G, B or Y channels).
-// Tiled and mip-mapped parts give their top level. Throws DataError / IoError naming the file.
+// Tiled and mip-mapped parts give their top level. ZIP/ZIPS scanline parts are decoded through
+// OpenEXR's core API with libdeflate (exr_core_reader.h) unless $PROBE_EXR_CORE is "0".
+// Throws DataError / IoError naming the file.
 std::unique_ptr<RowSource> open_exr(const std::string& path, int part = -1);
 
 // Writes img to exactly `path` (callers do the temporary-file dance). Half output switches to
