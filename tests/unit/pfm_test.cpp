@@ -2,6 +2,8 @@
 
 #include "probe/error.h"
 
+#include "test_dir.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -23,13 +25,7 @@ using Bytes = std::vector<std::uint8_t>;
 // A directory of its own for each test (and process), so tests are safe under ctest -j.
 class Pfm : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("pfm_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = probe::testing::test_dir(); }
   void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
