@@ -2,16 +2,17 @@
 //
 // Main path, area-weighted (conservative) remapping: every output pixel's footprint in the input
 // image, the quadrilateral of its mapped corners, is cut along the input pixel grid, and the
-// output value is the solid-angle-weighted mean of the input pixels under it. Footprints of
-// neighbouring output pixels share corners, so they tile the input exactly: each input pixel's
-// solid angle is handed out once, which keeps the ∫L dΩ of every region (a sun smaller than an
-// output pixel included) to within the output pixel size, and an identity is a copy.
-// Footprints that straddle a cube face, a lat-long pole or a disc's rim are split recursively.
+// output value is the solid-angle-weighted mean of the input pixels under it (each with a
+// limited linear slope). Footprints of neighbouring output pixels share corners and edges, so
+// they tile the input exactly: each input pixel's solid angle is handed out once, which keeps the
+// ∫L dΩ of every region (a sun smaller than an output pixel included) to within the output pixel
+// size, and an identity is a copy. Edges are followed as curves next to a lat-long's poles and a
+// disc's rim; footprints that straddle a seam (a cube edge, a disc's rim) are split recursively.
 //
-// Strong upsampling (output pixels ≤ ¼ of the input's): mean of k×k bilinear lookups per output
-// pixel, because the area-weighted mean of a coarse input would show its pixels as blocks.
+// The same path serves every size ratio: when upsampling, the slopes make the output a
+// piecewise-linear interpolation of the input rather than blocks of its pixels.
 //
-// Both paths end with a per-channel global renormalisation, so Σ L·Ω is conserved to rounding.
+// A per-channel global renormalisation ends it, so Σ L·Ω is conserved to rounding.
 #include "probe/resample.h"
 
 #include "probe/error.h"
@@ -27,8 +28,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 namespace probe {
 namespace {
@@ -37,26 +36,24 @@ using Vec2 = Imath::V2d;
 using Rgb = std::array<double, 3>;
 
 constexpr double kPi = 3.14159265358979323846;
-// Footprints wider than this many input pixels are checked for bending. Why: a footprint's
-// edges are straight in the input image while the true pixel edges curve. Tiling, and so each
-// input pixel's share, holds whatever the bend, but a bent footprint measures the output pixel's
-// solid angle wrongly, and the output pixel's energy with it. Narrow footprints bend negligibly
-// except next to poles and rims, where they are wide.
-constexpr double kMaxFootprintPx = 4.0;
-// A wide footprint is split while the solid angle its pieces add up to differs from that of its
-// spherical quadrilateral by more than this (relative).
-constexpr double kMaxWideError = 1e-3;
-// Depth of footprint splitting (seams, rims, bends), after which a footprint is cut as it is, or
-// goes whole to the input pixel at its centre if it straddles a seam: 2⁻⁶ of an output pixel is
-// far below any visible error, and the splitting only follows the parts that need it.
+// Footprint edges closer to a lat-long's pole (or a disc's rim) than this many times their
+// length are followed as curves. Why: a footprint's edges are straight in the input image while
+// the true pixel edges curve. Shared edges keep the footprints tiling whatever the bend, but a
+// bent footprint measures its output pixel's solid angle, and so that pixel's energy, wrongly.
+// Opposite edges bend alike and cancel, except around a layout's singularity, where footprints
+// are fans and arcs: there the error is about (length / distance)² / 8, 1.4e-4 at 1/30 (at
+// 1/10, a 0.53° sun 4° from a 1024-wide lat-long's zenith lost 0.9 %; now it keeps 2.5e-5).
+constexpr double kSingularZoneRatio = 30.0;
+// An edge is cut at its midpoint while that point's image lies farther than this (input pixels)
+// from the chord: the solid angle of a footprint one pixel thick is then right to ~1e-3, and its
+// neighbours err the other way on the shared edge.
+constexpr double kMaxBendPx = 1e-3;
+constexpr int kMaxEdgeDepth = 8;  // up to 256 segments an edge
+// Depth of footprint splitting where a footprint straddles a seam (a cube edge, an unused cross
+// cell, a disc's rim), after which a piece goes whole to the input pixel at its centre: 2⁻⁶ of an
+// output pixel is far below any visible error, and the splitting only follows the parts that
+// straddle.
 constexpr int kMaxSplitDepth = 6;
-// The bilinear path runs when the output has at least this many times the input's pixels.
-constexpr double kUpsamplingRatio = 4.0;
-// Bilinear lookups per input pixel width. Why: the sum of a tent sampled on a grid of spacing h
-// deviates from its integral by about 2·(h/π)² (Poisson summation): below 1 % at h = ⅓.
-constexpr double kLookupsPerInputPixel = 3.0;
-constexpr int kMaxLookupsPerSide = 64;  // bounds the work per output pixel
-
 int worker_count(int requested) {
   if (requested > 0) return requested;
   const unsigned hw = std::thread::hardware_concurrency();
@@ -123,7 +120,8 @@ class PixelGrid {
         width_(layout.width()),
         height_(layout.height()),
         face_(layout.face_size()),
-        wraps_(layout.kind() == LayoutKind::kLatLong) {
+        wraps_(layout.kind() == LayoutKind::kLatLong),
+        disc_(layout.kind() == LayoutKind::kMirrorBall || layout.kind() == LayoutKind::kAngular) {
     // Why: a lat-long pixel's solid angle depends on its row only (DESIGN §3), so one value a
     // row keeps a 16384 × 8192 map's table small.
     if (wraps_) {
@@ -131,7 +129,6 @@ class PixelGrid {
       for (int j = 0; j < height_; ++j) row_[j] = layout.solid_angle(0, j);
       row_slope_.resize(height_);
       for (int j = 0; j < height_; ++j) row_slope_[j] = slope_from(0, j, 1);
-      valid_pixels_ = static_cast<std::size_t>(width_) * height_;
       return;
     }
     pixel_.resize(static_cast<std::size_t>(width_) * height_);
@@ -142,13 +139,28 @@ class PixelGrid {
         std::copy(omega.begin(), omega.end(), pixel_.begin() + index(0, j));
       }
     });
-    valid_pixels_ = std::count_if(pixel_.begin(), pixel_.end(), [](float o) { return o > 0.0f; });
   }
 
   const Layout& layout() const { return layout_; }
   int width() const { return width_; }
   int height() const { return height_; }
-  std::size_t valid_pixels() const { return valid_pixels_; }
+  // True when the segment a–b (image points) lies closer to a lat-long's pole or a disc's rim,
+  // where the layout's mapping is singular, than kSingularZoneRatio times its length.
+  bool near_singularity(const Vec2& a, const Vec2& b) const {
+    if (wraps_) {
+      // In rows (π/H of arc each): one column spans 2π/W · sin θ = sin θ rows at θ from a pole.
+      auto rows = [&](const Vec2& p) { return std::min(p.y, height_ - p.y); };
+      const double near = std::min(rows(a), rows(b)), far = std::max(rows(a), rows(b));
+      const double across = std::abs(difference(a, b).x) * std::sin(kPi * far / height_);
+      const double length = std::max({std::abs(b.y - a.y), across, 1e-9});
+      return near < kSingularZoneRatio * length;
+    }
+    if (!disc_) return false;
+    const Vec2 c(0.5 * width_, 0.5 * height_);
+    const double rim = 0.5 * width_;
+    const double near = rim - std::max((a - c).length(), (b - c).length());
+    return near < kSingularZoneRatio * (b - a).length();
+  }
   // True for a lat-long's pole lines y = 0 and y = H, each of which is a single direction.
   bool on_pole(const Vec2& p) const {
     constexpr double kEps = 1e-9;  // pixels
@@ -235,36 +247,33 @@ class PixelGrid {
   int height_;
   int face_;
   bool wraps_;
+  bool disc_;  // mirror ball or angular map: the disc inscribed in the image
   std::vector<double> row_;        // lat-long: solid angle of each row's pixels
   std::vector<double> row_slope_;  // lat-long: dρ/dy of each row
   std::vector<float> pixel_;  // other layouts: solid angle of each pixel
-  std::size_t valid_pixels_ = 0;
 };
 
 // ---- polygons in an image, cut along its pixel grid ----
 
-// A small polygon: a quadrilateral cut by at most four grid lines. Why 24 vertices: a line meets
-// a (possibly concave) quadrilateral's boundary at most 4 times, so each cut adds at most 4.
-struct Polygon {
-  int size = 0;
-  std::array<Vec2, 24> v;
-  void add(const Vec2& p) { v[size++] = p; }
-};
+// A simple polygon (vertices in order, either orientation).
+using Polygon = std::vector<Vec2>;
 
 // Splits p by the grid line x = at (axis 0) or y = at (axis 1) into its parts on each side
 // (Sutherland–Hodgman; the parts' signed areas are right for any simple polygon).
 void split(const Polygon& p, int axis, double at, Polygon* below, Polygon* above) {
-  below->size = above->size = 0;
-  for (int k = 0; k < p.size; ++k) {
-    const Vec2& a = p.v[k];
-    const Vec2& b = p.v[k + 1 < p.size ? k + 1 : 0];
+  below->clear();
+  above->clear();
+  const std::size_t n = p.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2& a = p[k];
+    const Vec2& b = p[k + 1 < n ? k + 1 : 0];
     const double da = a[axis] - at, db = b[axis] - at;
-    if (da <= 0.0) below->add(a);
-    if (da >= 0.0) above->add(a);
+    if (da <= 0.0) below->push_back(a);
+    if (da >= 0.0) above->push_back(a);
     if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) {
       const Vec2 c = a + (b - a) * (da / (da - db));
-      below->add(c);
-      above->add(c);
+      below->push_back(c);
+      above->push_back(c);
     }
   }
 }
@@ -284,8 +293,9 @@ struct Piece {
 Piece moments(const Polygon& p, int x, int y) {
   Piece m{x, y, 0.0, Vec2(0.0, 0.0), 0.0, 0.0, 0.0};
   const Vec2 c(x + 0.5, y + 0.5);
-  for (int k = 0; k < p.size; ++k) {
-    const Vec2 s = p.v[k] - c, t = p.v[k + 1 < p.size ? k + 1 : 0] - c;
+  const std::size_t n = p.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 s = p[k] - c, t = p[k + 1 < n ? k + 1 : 0] - c;
     const double cross = s.x * t.y - t.x * s.y;
     m.area += cross;
     m.first += (s + t) * cross;
@@ -301,43 +311,47 @@ Piece moments(const Polygon& p, int x, int y) {
   return m;
 }
 
-// Cuts polygon p (a quadrilateral) into its pieces, one a cell it covers.
-void cut(const Polygon& p, std::vector<Piece>* pieces) {
-  pieces->clear();
-  double x_lo = p.v[0].x, x_hi = x_lo, y_lo = p.v[0].y, y_hi = y_lo;
-  for (int k = 1; k < p.size; ++k) {
-    x_lo = std::min(x_lo, p.v[k].x);
-    x_hi = std::max(x_hi, p.v[k].x);
-    y_lo = std::min(y_lo, p.v[k].y);
-    y_hi = std::max(y_hi, p.v[k].y);
+// Buffers for cut(), reused so that cutting allocates nothing once warm.
+struct CutBuffers {
+  std::array<Polygon, 2> rest, strip;
+  Polygon cell;
+  std::vector<Piece> pieces;
+};
+
+// Cuts polygon p into its pieces, one a cell it covers, into b->pieces.
+void cut(const Polygon& p, CutBuffers* b) {
+  b->pieces.clear();
+  double x_lo = p[0].x, x_hi = x_lo, y_lo = p[0].y, y_hi = y_lo;
+  for (const Vec2& v : p) {
+    x_lo = std::min(x_lo, v.x);
+    x_hi = std::max(x_hi, v.x);
+    y_lo = std::min(y_lo, v.y);
+    y_hi = std::max(y_hi, v.y);
   }
   const int x0 = static_cast<int>(std::floor(x_lo)), x1 = static_cast<int>(std::floor(x_hi));
   const int y0 = static_cast<int>(std::floor(y_lo)), y1 = static_cast<int>(std::floor(y_hi));
   if (x0 == x1 && y0 == y1) {  // the common case when downsampling: inside one cell
-    pieces->push_back(moments(p, x0, y0));
+    b->pieces.push_back(moments(p, x0, y0));
     return;
   }
   // Strips of one column are split off the rest, and cells of one row off each strip.
-  std::array<Polygon, 2> rest_buf, strip_buf;
-  Polygon cell;
-  Polygon* rest = &rest_buf[0];
-  *rest = p;
+  int r = 0;
+  b->rest[r] = p;
   for (int x = x0; x <= x1; ++x) {
-    Polygon* strip = &strip_buf[0];
+    int st = 0;
     if (x < x1) {
-      split(*rest, 0, x + 1.0, strip, &rest_buf[rest == &rest_buf[0] ? 1 : 0]);
-      rest = &rest_buf[rest == &rest_buf[0] ? 1 : 0];
+      split(b->rest[r], 0, x + 1.0, &b->strip[st], &b->rest[1 - r]);
+      r = 1 - r;
     } else {
-      strip = rest;
+      b->strip[st] = b->rest[r];
     }
-    for (int y = y0; y <= y1 && strip->size >= 3; ++y) {
+    for (int y = y0; y <= y1 && b->strip[st].size() >= 3; ++y) {
       if (y < y1) {
-        Polygon* other = strip == &strip_buf[0] ? &strip_buf[1] : &strip_buf[0];
-        split(*strip, 1, y + 1.0, &cell, other);
-        strip = other;
-        if (cell.size >= 3) pieces->push_back(moments(cell, x, y));
+        split(b->strip[st], 1, y + 1.0, &b->cell, &b->strip[1 - st]);
+        st = 1 - st;
+        if (b->cell.size() >= 3) b->pieces.push_back(moments(b->cell, x, y));
       } else {
-        pieces->push_back(moments(*strip, x, y));
+        b->pieces.push_back(moments(b->strip[st], x, y));
       }
     }
   }
@@ -346,11 +360,8 @@ void cut(const Polygon& p, std::vector<Piece>* pieces) {
 // Twice the signed area of a polygon.
 double signed_area2(const Polygon& p) {
   double a2 = 0.0;
-  for (int k = 0; k < p.size; ++k) {
-    const Vec2& s = p.v[k];
-    const Vec2& t = p.v[k + 1 < p.size ? k + 1 : 0];
-    a2 += s.x * t.y - t.x * s.y;
-  }
+  const std::size_t n = p.size();
+  for (std::size_t k = 0; k < n; ++k) a2 += p[k].x * p[(k + 1) % n].y - p[(k + 1) % n].x * p[k].y;
   return a2;
 }
 
@@ -359,7 +370,6 @@ double signed_area2(const Polygon& p) {
 // A point of the output image and where it lands in the input image.
 struct Node {
   Vec2 out;         // output image point (pixels)
-  Vec3 dir;         // output direction (unit)
   Vec2 in;          // input image point (pixels)
   int region = -1;  // input region of the pixel holding `in`
   bool ok = false;  // false outside the output layout's domain
@@ -374,11 +384,13 @@ class AreaGather {
 
   struct Scratch {
     std::vector<Node> top, bottom;  // corners of the current output row
-    std::vector<Piece> pieces;
+    std::vector<Node> ring;         // a footprint's boundary, corners and edge points
+    Polygon poly;
+    CutBuffers cut;
   };
 
-  // Output rows [j0, j1): L where the footprint reached input pixels, untouched elsewhere.
-  // Returns the pixels it could not fill, as (i, j) pairs.
+  // Fills output rows [j0, j1) where footprints reach input pixels; appends to *missed the
+  // valid pixels whose footprint reached none, as (i, j).
   void rows(int j0, int j1, Image* out, Scratch* s, std::vector<std::array<int, 2>>* missed) const {
     const int w = out_grid_.width();
     s->top.resize(w + 1);
@@ -409,9 +421,9 @@ class AreaGather {
   Node node(const Vec2& out) const {
     Node n;
     n.out = out;
-    if (!out_grid_.layout().direction(out.x, out.y, &n.dir)) return n;
-    n.dir.normalize();
-    in_grid_.layout().image_point(apply(rotation_, n.dir), &n.in.x, &n.in.y);
+    Vec3 d;
+    if (!out_grid_.layout().direction(out.x, out.y, &d)) return n;
+    in_grid_.layout().image_point(apply(rotation_, d), &n.in.x, &n.in.y);
     int i, j;
     in_grid_.containing(n.in.x, n.in.y, &i, &j);
     n.region = in_grid_.region(i, j);
@@ -438,22 +450,10 @@ class AreaGather {
   }
 
   // Adds the input under the output quadrilateral q (corners in order around it) of solid angle
-  // omega (sr) to *sum, splitting q into four when its image is not one polygon within one input
-  // region, or is a wide one that bends.
+  // omega (sr) to *sum, splitting q into four where its image straddles a seam.
   void footprint(const std::array<Node, 4>& q, double omega, int depth, Scratch* s,
                  Sum* sum) const {
-    Polygon poly;
-    bool wide = false;
-    if (flatten(q, &poly, &wide)) {
-      Sum part;
-      if (add_pieces(poly, q[0].region, s, &part) &&
-          (!wide || depth >= kMaxSplitDepth ||
-           std::abs(part.w / spherical_area(q) - 1.0) <= kMaxWideError)) {
-        for (int c = 0; c < 3; ++c) sum->wl[c] += part.wl[c];
-        sum->w += part.w;
-        return;
-      }
-    }
+    if (flatten(q, s) && add_pieces(s->poly, q[0].region, s, sum)) return;
     const Node centre = node(0.25 * (q[0].out + q[1].out + q[2].out + q[3].out));
     // Wholly beyond a disc's rim: the partial pixel's domain is in its other quarters.
     if (!centre.ok && std::none_of(q.begin(), q.end(), [](const Node& n) { return n.ok; })) return;
@@ -470,58 +470,68 @@ class AreaGather {
     footprint({m30, centre, m23, q[3]}, quarter, depth + 1, s, sum);
   }
 
-  // Solid angle (sr) of the spherical quadrilateral with q's corner directions.
-  // Why: Van Oosterom & Strackee's formula for each of its two triangles,
-  // tan(Ω/2) = |a·(b×c)| / (1 + a·b + b·c + c·a).
-  static double spherical_area(const std::array<Node, 4>& q) {
-    auto triangle = [](const Vec3& a, const Vec3& b, const Vec3& c) {
-      return 2.0 * std::atan2(std::abs(a.dot(b.cross(c))), 1.0 + a.dot(b) + b.dot(c) + c.dot(a));
-    };
-    return triangle(q[0].dir, q[1].dir, q[2].dir) + triangle(q[0].dir, q[2].dir, q[3].dir);
-  }
-
-  // q's image in the input as one polygon, when all its corners are in the domain and in one
-  // input region; *wide when it is more than kMaxFootprintPx across. Lat-long seams are unwrapped,
-  // and a corner on a lat-long pole becomes the stretch of the pole line between its neighbours'
-  // azimuths. Why: a pole is one direction but a whole image line, and the edges into it are
-  // meridians, which are vertical lines in the image.
-  bool flatten(const std::array<Node, 4>& q, Polygon* poly, bool* wide) const {
-    poly->size = 0;
-    int ref = 0;  // unwrap around a corner whose azimuth means something
+  // q's image in the input as one polygon (in s->poly), when all its corners are in the domain
+  // and in one input region. Edges are followed as curves where they bend (refine), lat-long
+  // seams are unwrapped, and a point on a lat-long pole becomes the stretch of the pole line
+  // between its neighbours' azimuths. Why: a pole is one direction but a whole image line, and
+  // edges into it are meridians, which are vertical lines in the image.
+  bool flatten(const std::array<Node, 4>& q, Scratch* s) const {
+    for (const Node& n : q)
+      if (!n.ok || n.region != q[0].region) return false;
+    s->ring.clear();
     for (int k = 0; k < 4; ++k) {
-      if (!q[k].ok || q[k].region != q[0].region) return false;
-      if (in_grid_.on_pole(q[ref].in) && !in_grid_.on_pole(q[k].in)) ref = k;
+      s->ring.push_back(q[k]);
+      if (curved(q[k], q[(k + 1) % 4])) refine(q[k], q[(k + 1) % 4], 0, &s->ring);
     }
-    std::array<Vec2, 4> p;
-    for (int k = 0; k < 4; ++k) p[k] = q[ref].in + in_grid_.difference(q[ref].in, q[k].in);
-    for (int k = 0; k < 4; ++k) {
-      if (!in_grid_.on_pole(p[k])) {
-        poly->add(p[k]);
+    const std::size_t n = s->ring.size();
+    std::size_t ref = 0;  // unwrap around a point whose azimuth means something
+    while (ref + 1 < n && in_grid_.on_pole(s->ring[ref].in)) ++ref;
+    const Vec2 origin = s->ring[ref].in;
+    auto at = [&](std::size_t k) {
+      return origin + in_grid_.difference(origin, s->ring[k % n].in);
+    };
+    s->poly.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 p = at(k);
+      if (!in_grid_.on_pole(p)) {
+        s->poly.push_back(p);
         continue;
       }
-      const Vec2& prev = p[(k + 3) % 4];
-      const Vec2& next = p[(k + 1) % 4];
-      poly->add(Vec2(in_grid_.on_pole(prev) ? p[k].x : prev.x, p[k].y));
-      poly->add(Vec2(in_grid_.on_pole(next) ? p[k].x : next.x, p[k].y));
+      const Vec2 prev = at(k + n - 1), next = at(k + 1);
+      s->poly.emplace_back(in_grid_.on_pole(prev) ? p.x : prev.x, p.y);
+      s->poly.emplace_back(in_grid_.on_pole(next) ? p.x : next.x, p.y);
     }
-    double x_lo = poly->v[0].x, x_hi = x_lo, y_lo = poly->v[0].y, y_hi = y_lo;
-    for (int k = 1; k < poly->size; ++k) {
-      x_lo = std::min(x_lo, poly->v[k].x);
-      x_hi = std::max(x_hi, poly->v[k].x);
-      y_lo = std::min(y_lo, poly->v[k].y);
-      y_hi = std::max(y_hi, poly->v[k].y);
-    }
-    *wide = std::max(x_hi - x_lo, y_hi - y_lo) > kMaxFootprintPx;
     return true;
+  }
+
+  // True when edge a–b of a footprint may bend visibly.
+  bool curved(const Node& a, const Node& b) const { return in_grid_.near_singularity(a.in, b.in); }
+
+  // Appends to *ring the points between a and b (exclusive) that follow the edge's image: its
+  // midpoint, and recursively those of its halves, while the midpoint's image is off the chord.
+  // Why only a function of a and b: both footprints sharing an edge follow it alike, so they
+  // still tile.
+  void refine(const Node& a, const Node& b, int depth, std::vector<Node>* ring) const {
+    if (depth >= kMaxEdgeDepth) return;
+    const Node m = node(0.5 * (a.out + b.out));
+    if (!m.ok || m.region != a.region || m.region != b.region) return;
+    // The chord's midpoint; an end on a pole is taken at the other end's azimuth (a meridian).
+    Vec2 pa = a.in, pb = a.in + in_grid_.difference(a.in, b.in);
+    if (in_grid_.on_pole(pa)) pa.x = pb.x;
+    if (in_grid_.on_pole(pb)) pb.x = pa.x;
+    if (in_grid_.difference(0.5 * (pa + pb), m.in).length() <= kMaxBendPx) return;
+    refine(a, m, depth + 1, ring);
+    ring->push_back(m);
+    refine(m, b, depth + 1, ring);
   }
 
   // Adds the input pixels under poly (in `region`); false when it covers none.
   bool add_pieces(const Polygon& poly, int region, Scratch* s, Sum* sum) const {
-    cut(poly, &s->pieces);
+    cut(poly, &s->cut);
     const double sign = signed_area2(poly) < 0.0 ? -1.0 : 1.0;
     Sum part;
     std::size_t idx;
-    for (const Piece& p : s->pieces) {
+    for (const Piece& p : s->cut.pieces) {
       // Pieces on a grid line (aligned footprints) have no area.
       if (!(sign * p.area > 1e-12) || !in_grid_.usable(p.x, p.y, region, &idx)) continue;
       add_piece(p, sign, idx, region, &part);
@@ -539,11 +549,12 @@ class AreaGather {
   // inside a pixel (large in a lat-long's pole rows) does not skew the split between the output
   // pixels that share it.
   // Why the radiance slopes: a constant per pixel makes the mean over a footprint only
-  // first-order accurate (up to half a pixel times the gradient off on smooth skies). L + g·(X −
-  // X_ρ), with the minmod slope g (the smaller one-sided difference, 0 at an extremum or a
-  // region's edge) and X_ρ the pixel's ρ-weighted centroid, is second-order, creates no new
-  // extrema (a one-pixel sun stays one pixel, nothing turns negative), and integrates to Ω·L
-  // over the pixel: it moves no energy.
+  // first-order accurate (up to half a pixel times the gradient off on smooth skies) and shows an
+  // upsampled input as blocks. L + g·(X − X_ρ), with X_ρ the pixel's ρ-weighted centroid and g
+  // the monotonized-central slope (van Leer 1977: the central difference, limited to twice the
+  // smaller one-sided difference, 0 at an extremum or a region's edge), is second-order, creates
+  // no new extrema (a one-pixel sun stays one pixel, nothing turns negative), and integrates to
+  // Ω·L over the pixel: it moves no energy.
   void add_piece(const Piece& p, double sign, std::size_t idx, int region, Sum* part) const {
     const int i = in_grid_.column(p.x), j = p.y;
     const double rho = in_grid_.solid_angle(i, j);
@@ -561,7 +572,7 @@ class AreaGather {
     part->w += w;
   }
 
-  // Minmod slopes (per pixel) of each channel at input pixel (i, j), index idx.
+  // Limited slopes (per pixel) of each channel at input pixel (i, j), index idx.
   std::array<Vec2, 3> radiance_slopes(std::size_t idx, int i, int j, int region) const {
     std::array<Vec2, 3> g{Vec2(0.0, 0.0), Vec2(0.0, 0.0), Vec2(0.0, 0.0)};
     const bool interior = in_grid_.interior(i, j);
@@ -575,7 +586,10 @@ class AreaGather {
       for (int c = 0; c < 3; ++c) {
         const float* plane = in_.plane(c);
         const double down = plane[idx] - plane[lo], up = plane[hi] - plane[idx];
-        if (down * up > 0.0) g[c][axis] = std::abs(down) < std::abs(up) ? down : up;
+        if (!(down * up > 0.0)) continue;
+        const double size = std::min({2.0 * std::abs(down), 2.0 * std::abs(up),
+                                      0.5 * std::abs(down + up)});
+        g[c][axis] = down > 0.0 ? size : -size;
       }
     }
     return g;
@@ -598,77 +612,11 @@ class AreaGather {
   Mat3 rotation_;
 };
 
-// ---- bilinear gathering ----
+// ---- lookups for pixels without a footprint ----
 
-// The step between grid neighbours along one axis at `cur`, from whichever neighbours are usable:
-// central difference when both are, one-sided when one is; false when neither is.
-bool grid_step(const Vec3* prev, const Vec3& cur, const Vec3* next, Vec3* step) {
-  if (prev && next) {
-    *step = (*next - *prev) * 0.5;
-  } else if (next) {
-    *step = *next - cur;
-  } else if (prev) {
-    *step = cur - *prev;
-  } else {
-    return false;
-  }
-  return true;
-}
-
-// The k×k sub-cells of one pixel: centre directions and their shares of its solid angle.
-struct Subcells {
-  std::vector<Vec3> dir;      // b·k + a for sub-cell (a, b), a along x
-  std::vector<char> ok;       // centre inside the layout's domain
-  std::vector<double> share;  // sums to 1 over the valid sub-cells
-};
-
-// Fills *s for pixel (i, j) of `layout`; false when no sub-cell centre lies in the domain.
-// Why the shares: the solid angle per image area varies across a pixel (by large factors in a
-// lat-long's pole rows), so each sub-cell gets the local Jacobian |∂d/∂x × ∂d/∂y|, estimated
-// from differences between neighbouring sub-cell centres.
-bool subdivide(const Layout& layout, int i, int j, int k, Subcells* s) {
-  const int cells = k * k;
-  s->dir.resize(cells);
-  s->ok.assign(cells, 0);
-  s->share.assign(cells, 0.0);
-  int valid = 0;
-  for (int b = 0; b < k; ++b)
-    for (int a = 0; a < k; ++a) {
-      const int c = b * k + a;
-      s->ok[c] = layout.direction(i + (a + 0.5) / k, j + (b + 0.5) / k, &s->dir[c]);
-      valid += s->ok[c];
-    }
-  if (valid == 0) return false;
-  auto at = [&](int a, int b) -> const Vec3* {
-    if (a < 0 || a >= k || b < 0 || b >= k || !s->ok[b * k + a]) return nullptr;
-    return &s->dir[b * k + a];
-  };
-  double known_sum = 0.0;
-  int known = 0;
-  for (int b = 0; b < k; ++b)
-    for (int a = 0; a < k; ++a) {
-      const int c = b * k + a;
-      Vec3 dx, dy;
-      if (!s->ok[c] || !grid_step(at(a - 1, b), s->dir[c], at(a + 1, b), &dx) ||
-          !grid_step(at(a, b - 1), s->dir[c], at(a, b + 1), &dy))
-        continue;
-      s->share[c] = dx.cross(dy).length();
-      known_sum += s->share[c];
-      ++known;
-    }
-  // A lone sub-cell (k = 1, or isolated at a rim) gets the mean of the others.
-  const double fill = known > 0 && known_sum > 0.0 ? known_sum / known : 1.0;
-  double total = 0.0;
-  for (int c = 0; c < cells; ++c) {
-    if (!s->ok[c]) continue;
-    if (!(s->share[c] > 0.0)) s->share[c] = fill;
-    total += s->share[c];
-  }
-  for (double& w : s->share) w /= total;
-  return true;
-}
-
-// Bilinear lookups of an image in its layout, never mixing regions or using masked pixels.
+// Bilinear lookup of an image in its layout, never mixing regions or using masked pixels.
+// Why only for slivers: a footprint is cut by the output domain (a disc's rim) only in its
+// quarters; a pixel whose part of the domain is thinner than those finds no input through them.
 class Interpolator {
  public:
   Interpolator(const Image& image, const PixelGrid& grid) : image_(image), grid_(grid) {}
@@ -710,95 +658,38 @@ class Interpolator {
   const PixelGrid& grid_;
 };
 
-// Output pixels as the mean of k×k bilinear lookups of the input, one at the direction each
-// sub-cell's centre sees, weighted by the sub-cells' solid angles.
-class BilinearGather {
- public:
-  BilinearGather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
-                 const Mat3& rotation)
-      : in_grid_(in_grid), out_grid_(out_grid), rotation_(rotation), lookup_(in, in_grid) {}
-
-  // Mean radiance over output pixel (i, j); false when no sub-cell finds input.
-  bool pixel(int i, int j, Subcells* scratch, Rgb* rgb) const {
-    // A partial pixel (a disc's rim) may need finer sub-cells to find its domain.
-    for (int k = lookups_per_side(i, j);; k = std::min(kMaxLookupsPerSide, 4 * k)) {
-      if (average(i, j, k, scratch, rgb)) return true;
-      if (k >= kMaxLookupsPerSide) return false;
-    }
-  }
-
- private:
-  // k follows the local size ratio so that lookups are 1/kLookupsPerInputPixel input pixels apart.
-  int lookups_per_side(int i, int j) const {
-    Vec3 d;
-    if (!out_grid_.layout().direction(i + 0.5, j + 0.5, &d)) return 16;
-    double x, y;
-    in_grid_.layout().image_point(apply(rotation_, d), &x, &y);
-    int ii, jj;
-    in_grid_.containing(x, y, &ii, &jj);
-    const double in_omega = in_grid_.solid_angle(ii, jj);
-    const double ratio = in_omega > 0.0 ? out_grid_.solid_angle(i, j) / in_omega : 1.0;
-    const int k = static_cast<int>(std::ceil(kLookupsPerInputPixel * std::sqrt(ratio)));
-    return std::clamp(k, 1, kMaxLookupsPerSide);
-  }
-
-  bool average(int i, int j, int k, Subcells* s, Rgb* rgb) const {
-    if (!subdivide(out_grid_.layout(), i, j, k, s)) return false;
-    Rgb sum{0.0, 0.0, 0.0};
-    double weight = 0.0;
-    for (int c = 0; c < k * k; ++c) {
-      if (!s->ok[c]) continue;
-      double x, y;
-      in_grid_.layout().image_point(apply(rotation_, s->dir[c]), &x, &y);
-      Rgb l;
-      if (!lookup_.at(x, y, &l)) continue;
-      for (int ch = 0; ch < 3; ++ch) sum[ch] += s->share[c] * l[ch];
-      weight += s->share[c];
-    }
-    if (!(weight > 0.0)) return false;
-    for (int ch = 0; ch < 3; ++ch) (*rgb)[ch] = sum[ch] / weight;
-    return true;
-  }
-
-  const PixelGrid& in_grid_;
-  const PixelGrid& out_grid_;
-  Mat3 rotation_;
-  Interpolator lookup_;
-};
+// The input radiance seen at the first point of output pixel (i, j) inside the output domain,
+// on grids of 8 × 8 and then 64 × 64 points; false when there is none.
+bool lookup_pixel(const Interpolator& in, const Layout& in_layout, const Layout& out_layout,
+                  const Mat3& rotation, int i, int j, Rgb* rgb) {
+  for (int n : {8, 64})
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a) {
+        Vec3 d;
+        if (!out_layout.direction(i + (a + 0.5) / n, j + (b + 0.5) / n, &d)) continue;
+        double x, y;
+        in_layout.image_point(apply(rotation, d), &x, &y);
+        return in.at(x, y, rgb);
+      }
+  return false;
+}
 
 // ---- drivers ----
 
 void area_gather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
                  const Mat3& rotation, int workers, Image* out) {
   const AreaGather gather(in, in_grid, out_grid, rotation);
-  const BilinearGather fill(in, in_grid, out_grid, rotation);
+  const Interpolator lookup(in, in_grid);
   const int h = out_grid.height();
   parallel_chunks(h, row_chunk(h, workers), workers, [&](int j0, int j1) {
     AreaGather::Scratch scratch;
     std::vector<std::array<int, 2>> missed;
     gather.rows(j0, j1, out, &scratch, &missed);
-    // Pixels whose footprint found no input pixel (slivers at a disc's rim): a lookup.
-    Subcells cells;
     for (const auto& [i, j] : missed) {
       Rgb l;
-      if (!fill.pixel(i, j, &cells, &l)) continue;
+      if (!lookup_pixel(lookup, in_grid.layout(), out_grid.layout(), rotation, i, j, &l)) continue;
       for (int c = 0; c < 3; ++c) out->at(c, i, j) = static_cast<float>(l[c]);
     }
-  });
-}
-
-void bilinear_gather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out_grid,
-                     const Mat3& rotation, int workers, Image* out) {
-  const BilinearGather gather(in, in_grid, out_grid, rotation);
-  const int h = out_grid.height();
-  parallel_chunks(h, row_chunk(h, workers), workers, [&](int j0, int j1) {
-    Subcells cells;
-    for (int j = j0; j < j1; ++j)
-      for (int i = 0; i < out_grid.width(); ++i) {
-        Rgb l;
-        if (!(out_grid.solid_angle(i, j) > 0.0) || !gather.pixel(i, j, &cells, &l)) continue;
-        for (int c = 0; c < 3; ++c) out->at(c, i, j) = static_cast<float>(l[c]);
-      }
   });
 }
 
@@ -860,11 +751,8 @@ Image resample(const Image& in, const Layout& in_layout, const Layout& out_layou
 
   const PixelGrid in_grid(in_layout, workers);
   const PixelGrid out_grid(out_layout, workers);
-  if (out_grid.valid_pixels() >= kUpsamplingRatio * in_grid.valid_pixels())
-    bilinear_gather(in, in_grid, out_grid, opt.rotation, workers, &out);
-  else
-    area_gather(in, in_grid, out_grid, opt.rotation, workers, &out);
-  if (!getenv("RS_NORENORM")) renormalise(&out, out_grid, energy(in, in_grid, workers), workers);
+  area_gather(in, in_grid, out_grid, opt.rotation, workers, &out);
+  renormalise(&out, out_grid, energy(in, in_grid, workers), workers);
   return out;
 }
 

@@ -27,10 +27,12 @@ Vec3 from_angles(double azimuth_deg, double elevation_deg) {
 double azimuth_deg(const Vec3& d) { return std::atan2(d.x, -d.z) / kDeg; }
 double elevation_deg(const Vec3& d) { return std::asin(d.y / d.length()) / kDeg; }
 
-// CIE overcast-like luminance above the horizon, continuous with a uniform ground below.
+// CIE overcast (Moon–Spencer, 1 + 2 sin e, unnormalised) above the horizon, continuous with a
+// uniform ground below.
 double overcast(const Vec3& d) { return 1.0 + 2.0 * std::max(d.y, 0.0); }
 
-// Clear-sky-like: CIE clear-sky indicatrix (circumsolar peak) × gradation, uniform ground.
+// CIE 1973 clear sky (reference/sky-and-sun.md §2.1, = CIE S 011 type 12), unnormalised: the
+// indicatrix's circumsolar peak times the gradation; uniform ground.
 Sky clear_sky(const Vec3& sun) {
   return [sun](const Vec3& d) {
     if (d.y <= 0.0) return 1.0;
@@ -271,13 +273,15 @@ TEST(ResampleRotation, PreservesEnergyAndMovesTheSky) {
       worst = std::max(worst, std::abs(out.at(2, i, j) - (2.0 + apply(opt.rotation, d).x)));
     }
   print_measure("rotation: worst |L - L_exact| of 2 + x (512x256)", worst);
-  // Measured rms 1.4e-4, worst 2.9e-3 next to the input's poles, where the point samples of a
+  // Measured rms 1.5e-4, worst 4.1e-3 next to the input's poles, where the point samples of a
   // lat-long's first row (0.35° from the pole) stand for a whole wedge of the polar cap; the
   // bound is that wedge's spread of 2 + x, sin(0.7°) ≈ 1.2e-2, halved by the slopes.
   EXPECT_LT(worst, 6e-3);
 }
 
 // ---- conversions ----
+
+std::vector<Vec3> test_suns();
 
 TEST(Resample, UniformStaysUniformThroughEveryConversion) {
   const Sky one = [](const Vec3&) { return 1.0; };
@@ -320,22 +324,40 @@ TEST(Resample, IdentityIsACopy) {
   EXPECT_LT(worst, 1e-6);
 }
 
-TEST(Resample, StrongUpsamplingInterpolatesSmoothly) {
-  // 16× the pixels takes the bilinear path: no blocks of input pixels, energy kept.
+TEST(Resample, UpsamplingInterpolatesAndKeepsSubPixelSuns) {
+  // 12× and 16× the pixels. Regression: bilinear lookups, used for upsampling at first, lost
+  // 1.7 % of a one-pixel sun going into a cube (the ripple of a tent sampled on a tilted grid).
   const Layout lin(LayoutKind::kLatLong, 128, 64), lout(LayoutKind::kLatLong, 512, 256);
-  const Image in = render(lin, {overcast, [](const Vec3& d) { return 2.0 + d.x; }, overcast});
+  const Layout cube = sized(LayoutKind::kCubeVCross, 512);
+  Image in = render(lin, {overcast, overcast, [](const Vec3& d) { return 2.0 + d.x; }});
+  const double e_sun = 0.02 * integral(in, lin, 1);
+  const std::vector<Vec3> suns = test_suns();
+  for (const Vec3& s : suns) add_sun_pixel(&in, lin, 0, s, e_sun);
+  const double cone = 3 * 360.0 / 128;  // 3 input pixels: the suns' own size
+  for (const Layout* to : {&lout, &cube}) {
+    const Image out = resample(in, lin, *to);
+    expect_energy_kept(in, lin, out, *to, 1e-6);
+    double worst = 0.0;
+    for (const Vec3& s : suns)
+      worst = std::max(worst, relative(sun_energy(out, *to, 0, 1, s, cone), e_sun));
+    print_measure(to == &cube ? "upsampling 128x64 -> cube of 128-px faces: worst sun energy error"
+                              : "upsampling 128x64 -> 512x256: worst sun energy error",
+                  worst);
+    EXPECT_LT(worst, 1e-3);  // measured ≤ 1e-4; the acceptance criterion is 5e-3
+  }
+  // Smooth, not blocks: 2 + x stays within the interpolation error of its exact values.
   const Image out = resample(in, lin, lout);
-  expect_energy_kept(in, lin, out, lout, 1e-6);
   double worst = 0.0;
   for (int j = 16; j < 240; ++j)  // away from the poles, where 2 + x bends in the image
     for (int i = 0; i < 512; ++i) {
       Vec3 d;
       lout.direction(i + 0.5, j + 0.5, &d);
-      worst = std::max(worst, std::abs(out.at(1, i, j) - (2.0 + d.x)));
+      worst = std::max(worst, std::abs(out.at(2, i, j) - (2.0 + d.x)));
     }
   print_measure("upsampling 128->512: worst |L - L_exact| of 2 + x", worst);
-  // Bilinear interpolation of a function with |∇²L| ≤ 1 on a 2.8° grid: h²/8 ≈ 3e-4, plus the
-  // half-pixel offsets at the seam column.
+  // Linear pieces on a 2.8° grid (h = 0.049 rad) of a function with |∇²L| ≤ 1: h²/8 ≈ 3e-4,
+  // doubled where the limiter flattens the extremum cells at x = ±1. Blocks of input pixels
+  // would be off by |∇L|·h/2 ≈ 2.5e-2.
   EXPECT_LT(worst, 2e-3);
 }
 
@@ -383,7 +405,8 @@ TEST(Resample, ThreadCountDoesNotChangeTheResult) {
 TEST(ResampleSun, SubPixelSunSurvives8192To512) {
   // Channel 0: overcast sky + a one-pixel sun; 1: the sky alone; 2: sky + a 0.53° disc.
   const Layout lin(LayoutKind::kLatLong, 8192, 4096), lout(LayoutKind::kLatLong, 512, 256);
-  Image in = render(lin, {overcast, [](const Vec3&) { return 0.0; }, [](const Vec3&) { return 0.0; }});
+  const Sky dark = [](const Vec3&) { return 0.0; };
+  Image in = render(lin, {overcast, dark, dark});
   for (int c = 1; c < 3; ++c) std::copy(in.plane(0), in.plane(0) + in.pixel_count(), in.plane(c));
   // Why 5 % of the sky's 6π: a sun that dominated the total would be rescued by the global
   // renormalisation; this one must be kept by the local conservation itself.
@@ -468,12 +491,37 @@ TEST(ResampleSun, SunsOnCubeSeamsKeepTheirEnergy) {
                     {Vec3(h, 0.0, -h), Vec3(t, t, -t), Vec3(0.0, 1.0, 0.0), Vec3(-t, -t, t)});
 }
 
+TEST(ResampleSun, DiscSunsAtTheZenithKeepTheirEnergy) {
+  // Regression: footprints around a lat-long's pole are long, thin and bent; with straight edges
+  // (and with splitting them, which left gaps beside unsplit neighbours) a 0.53° sun 4° from the
+  // zenith lost 0.4 %, and 0.9 % at azimuth 30° when only edges within 10 lengths were followed.
+  const Layout ll(LayoutKind::kLatLong, 1024, 512), cube = sized(LayoutKind::kCubeVCross, 1024);
+  // (azimuth, degrees from the zenith)
+  const std::pair<double, double> positions[] = {{17, 0}, {17, 0.3}, {17, 4}, {30, 4}};
+  for (const auto& [az_deg, off_deg] : positions) {
+    const Vec3 sun = from_angles(az_deg, 90.0 - off_deg);
+    Image in = render(ll, {overcast, overcast, overcast});
+    add_sun_disc(&in, ll, 0, sun, 0.53, 3000.0);  // ≈ 1 % of the sky's energy
+    const double want = sun_energy(in, ll, 0, 1, sun, 1.5);
+    const Image mid = resample(in, ll, cube), back = resample(mid, cube, ll);
+    const double in_cube = relative(sun_energy(mid, cube, 0, 1, sun, 1.5), want);
+    const double round_trip = relative(sun_energy(back, ll, 0, 1, sun, 1.5), want);
+    std::printf("  [measure] disc sun %.1f deg from the zenith: cube %.2g, round trip %.2g\n",
+                off_deg, in_cube, round_trip);
+    // Measured ≤ 2.5e-5; footprint edges near the pole are followed to 1e-3 px, which bounds
+    // the solid angle of a footprint one pixel thick to ~1e-3, and a sun spans several.
+    EXPECT_LT(in_cube, 1e-3) << off_deg;
+    EXPECT_LT(round_trip, 1e-3) << off_deg;
+  }
+}
+
 TEST(ResampleSun, DiscRoundTripsKeepSunAndIlluminance) {
   // Suns in the disc's well-resolved half (its rim is the single direction +Z).
   std::vector<Vec3> suns;
   for (const Vec3& s : test_suns())
     if (s.z < -0.3) suns.push_back(s);
-  for (LayoutKind via : {LayoutKind::kMirrorBall, LayoutKind::kAngular}) expect_round_trip(via, suns);
+  for (LayoutKind via : {LayoutKind::kMirrorBall, LayoutKind::kAngular})
+    expect_round_trip(via, suns);
 }
 
 }  // namespace

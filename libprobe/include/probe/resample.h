@@ -1,5 +1,6 @@
 // Resampling between layouts and sizes that conserves energy: ∫ L dΩ of any region survives to
-// within the output pixel size, including a sun smaller than one output pixel.
+// within the output pixel size, including a sun smaller than one output pixel, at any size ratio
+// (area-weighted, "conservative", remapping with limited linear slopes).
 #pragma once
 
 #include "probe/image.h"
