@@ -68,6 +68,8 @@ int run_sky(const Options& o) {
   const IesSky ies = ies_condition(o.ies_sky);
   DaylightOptions dl;
   dl.day_of_year = o.day_of_year;
+  // Why Kasten–Young: RP-21's secant air mass diverges towards the horizon; KY 1989 stays finite.
+  dl.air_mass = AirMassModel::kKastenYoung1989;
   const double factor = SkyModel(spec.sky, sun).horizontal_factor_sr();
   std::string scale_rule;
   if (o.zenith_luminance) {

@@ -1,5 +1,7 @@
 #include "exr_core_reader.h"
 
+#include "probe/exr_io.h"
+
 #include "probe/error.h"
 
 #include <ImfThreading.h>
@@ -273,8 +275,7 @@ bool ExrCoreReader::configure(const ImageMeta& meta) {
   line_bytes_ = offset;
 
   meta_ = meta;
-  // Same strip rule as ExrSource: at least 64 rows and 8 chunks per call.
-  strip_ = std::max(64, 8 * lines_per_chunk_);
+  strip_ = exr_strip_rows(lines_per_chunk_, width_);  // the same rule as ExrSource
 
   // Why: set_exr_threads (the tools' --threads) governs both EXR paths; 0 means serial.
   const int threads = std::max(1, Imf::globalThreadCount());

@@ -134,7 +134,7 @@ class ExrSource final : public RowSource {
     const Imath::Box2i disp = h.displayWindow();
     if (disp != dw_)
       meta_.extra["exr:dataWindowDiffers"] = "1";
-    strip_ = std::max(64, 8 * lines_per_block(h.compression()));
+    strip_ = exr_strip_rows(lines_per_block(h.compression()), width_);
   }
 
   int preferred_strip() const override { return strip_; }
@@ -262,6 +262,13 @@ void add_attributes(const ImageMeta& meta, Imf::Header* h) {
 }
 
 }  // namespace
+
+int exr_strip_rows(int block, int width) {
+  constexpr double kMaxStripBytes = 24.0 * 1024 * 1024;
+  const int by_bytes = static_cast<int>(kMaxStripBytes / (12.0 * std::max(1, width)));
+  const int cap = std::max(block, by_bytes / block * block);
+  return std::min(std::max(64, 8 * block), cap);
+}
 
 bool looks_like_exr(const unsigned char* head, std::size_t n) {
   return n >= 4 && head[0] == 0x76 && head[1] == 0x2f && head[2] == 0x31 && head[3] == 0x01;

@@ -71,6 +71,20 @@ void RangeAnalysis::Region::add(long bin, double l, double omega) {
   sum_omega += omega;
 }
 
+void RangeAnalysis::Region::merge(const Region& o) {
+  for (std::size_t b = 0; b < hist.weight.size(); ++b) {
+    hist.weight[b] += o.hist.weight[b];
+    hist.lo[b] = std::min(hist.lo[b], o.hist.lo[b]);
+    hist.hi[b] = std::max(hist.hi[b], o.hist.hi[b]);
+  }
+  hist.zero_weight += o.hist.zero_weight;
+  min = std::min(min, o.min);
+  max = std::max(max, o.max);
+  min_positive = std::min(min_positive, o.min_positive);
+  sum_l += o.sum_l;
+  sum_omega += o.sum_omega;
+}
+
 LuminanceStats RangeAnalysis::Region::stats(double k) const {
   LuminanceStats s;
   if (sum_omega <= 0.0) return s;
@@ -124,9 +138,8 @@ void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, cons
       const float cr = r[o + i], cg = g[o + i], cb = b[o + i];
       const double l = w_[0] * cr + w_[1] * cg + w_[2] * cb;
       const bool sky = up[i] > down[i];  // same rule as PhotometryPass
-      const long bin = whole_.hist.bin(l);
-      whole_.add(bin, l, omega[i]);
-      if (sky) sky_.add(bin, l, omega[i]);
+      // Each pixel goes to one region; the whole map is their merge (finish), half the work.
+      (sky ? sky_ : ground_).add(sky_.hist.bin(l), l, omega[i]);
       up_ += l * up[i];
       down_ += l * down[i];
       const float m = std::max(cr, std::max(cg, cb));
@@ -147,7 +160,9 @@ void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, cons
 
 RangeResult RangeAnalysis::finish(double k) const {
   RangeResult res;
-  res.whole = whole_.stats(k);
+  Region whole = sky_;
+  whole.merge(ground_);
+  res.whole = whole.stats(k);
   res.sky = sky_.stats(k);
   res.horizontal_illuminance_lux = up_ * k;
   res.downward_illuminance_lux = down_ * k;

@@ -22,6 +22,11 @@ std::unique_ptr<RowSource> open_exr(const std::string& path, int part = -1);
 std::vector<std::string> write_exr(const std::string& path, const Image& img,
                                    const WriteOptions& opt);
 
+// Rows per strip for a file of this width and compression block height: eight blocks so
+// OpenEXR's threads have work, at least 64 rows, but at most ~24 MB of float RGB per strip
+// (whole blocks) so a double-buffered pass over a 16k probe stays under 100 MB.
+int exr_strip_rows(int lines_per_block, int width);
+
 // True for the four-byte OpenEXR magic number.
 bool looks_like_exr(const unsigned char* head, std::size_t n);
 

@@ -78,6 +78,7 @@ class RangeAnalysis {
     Histogram hist;
     double min = 1e300, max = 0, min_positive = 1e300, sum_l = 0, sum_omega = 0;
     void add(long bin, double l, double omega);
+    void merge(const Region& other);
     LuminanceStats stats(double k) const;
   };
   void note_channel_max(float m, bool is_neutral);
@@ -86,7 +87,7 @@ class RangeAnalysis {
   std::array<double, 3> w_;
   int plateau_pixels_;
   bool half_source_;
-  Region whole_, sky_;
+  Region sky_, ground_;  // upper and lower hemisphere; the whole map is their merge
   double up_ = 0, down_ = 0;
   DefectReport d_;
   // Exact largest-channel values near the running maximum, with their counts (a few entries:
