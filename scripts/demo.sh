@@ -1,7 +1,7 @@
 #!/bin/sh
 # Builds (installing dependencies if needed) and runs the main job on the bundled sample probe,
 # writing into ./demo-out: the probe converted to a cube cross and back, and a preview; then
-# reports the range and illuminance of the sample and of its round trip.
+# reports the range and illuminance of the sample, of its round trip and of a damaged synthetic sky.
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/build.sh >/dev/null
@@ -11,5 +11,9 @@ mkdir -p demo-out
 "$bin/probe-convert" "$sample" --to cube-vcross -o demo-out/cross.exr
 "$bin/probe-convert" demo-out/cross.exr --to latlong --width 1024 -o demo-out/latlong.exr
 "$bin/probe-convert" "$sample" --preview-auto-exposure -o demo-out/preview.png
-"$bin/probe-range" "$sample" demo-out/latlong.exr
+# A synthetic clear sky with a known sun, damaged as a camera would (sun 5x under-exposed and
+# clipped): probe-range finds the clipping; truth.json holds what the correctors must recover.
+"$bin/probe-sky" --sun-elevation 35 --sun-scale 0.2 --clip 2000 --width 1024 \
+  -o demo-out/damaged.exr --truth demo-out/truth.json
+"$bin/probe-range" "$sample" demo-out/latlong.exr demo-out/damaged.exr
 echo "demo outputs in demo-out/"
