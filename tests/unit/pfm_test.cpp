@@ -22,22 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
 
-// A directory of its own for each test (and process), so tests are safe under ctest -j.
-class Pfm : public ::testing::Test {
- protected:
-  void SetUp() override { dir_ = probe::testing::test_dir(); }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  std::string write_bytes(const std::string& name, const Bytes& bytes) const {
-    const std::string p = path(name);
-    std::ofstream(p, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    return p;
-  }
-
-  fs::path dir_;
-};
+// Each test gets a directory of its own (safe under ctest -j).
+class Pfm : public probe::testing::TempDirTest {};
 
 Bytes text(const std::string& s) { return Bytes(s.begin(), s.end()); }
 

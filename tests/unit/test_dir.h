@@ -5,8 +5,11 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 namespace probe::testing {
 
@@ -19,5 +22,22 @@ inline std::string test_dir() {
   std::filesystem::create_directories(p);
   return p.string();
 }
+
+// A fixture whose tests each get test_dir(), removed afterwards, with helpers to name and write
+// files in it.
+class TempDirTest : public ::testing::Test {
+ protected:
+  using Bytes = std::vector<std::uint8_t>;
+  void SetUp() override { dir_ = test_dir(); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write_bytes(const std::string& name, const Bytes& bytes) const {
+    const std::string p = path(name);
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    return p;
+  }
+  std::filesystem::path dir_;
+};
 
 }  // namespace probe::testing
