@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -127,12 +128,25 @@ CheckedSource::~CheckedSource() {
 
 namespace {
 
-// True when every value is finite and ≥ 0: the common case, checked with a loop the compiler
-// vectorises (no branches), so clean strips cost a fraction of the per-value census below.
+// True when every value is finite and ≥ 0: the common case. Why bits: as unsigned integers,
+// exactly the floats with a clear sign bit and a finite exponent are below 0x7f800000, so one
+// max over the strip (a loop the compiler vectorises) answers it; -0.0 goes to the slow path,
+// which leaves it alone.
 bool all_clean(const float* p, std::size_t count) {
-  bool ok = true;
-  for (std::size_t i = 0; i < count; ++i) ok &= (p[i] >= 0.0f) & (p[i] <= 3.4028235e38f);
-  return ok;
+  // Four independent maxima: the loop is not latency-bound even where it is not vectorised (-O2).
+  std::uint32_t most[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= count; i += 4) {
+    std::uint32_t bits[4];
+    std::memcpy(bits, p + i, sizeof bits);
+    for (int q = 0; q < 4; ++q) most[q] = std::max(most[q], bits[q]);
+  }
+  for (; i < count; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, p + i, sizeof bits);
+    most[0] = std::max(most[0], bits);
+  }
+  return std::max(std::max(most[0], most[1]), std::max(most[2], most[3])) < 0x7f800000u;
 }
 
 }  // namespace

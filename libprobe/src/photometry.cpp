@@ -72,14 +72,47 @@ PhotometryPass::PhotometryPass(const Layout& layout, const std::array<double, 3>
   if (normal_dir_) normal_dir_->normalize();
 }
 
+namespace {
+
+// Σ over a row of w0·r + w1·g + w2·b, with four independent accumulators so the loop pipelines
+// (a single chained double sum is latency-bound at ~4 cycles a pixel).
+double row_luminance_sum(const float* r, const float* g, const float* b, int w,
+                         const std::array<double, 3>& wt) {
+  double acc[4] = {0, 0, 0, 0};
+  int i = 0;
+  for (; i + 4 <= w; i += 4)
+    for (int q = 0; q < 4; ++q)
+      acc[q] += wt[0] * r[i + q] + wt[1] * g[i + q] + wt[2] * b[i + q];
+  for (; i < w; ++i) acc[0] += wt[0] * r[i] + wt[1] * g[i] + wt[2] * b[i];
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
+}  // namespace
+
 void PhotometryPass::add_rows(int y0, int n, const float* r, const float* g, const float* b,
                               const float* mask) {
   const int w = layout_.width();
   std::vector<double> omega(w), up(w), down(w);
+  // Why a fast path: every pixel of a lat-long row has the same weights, so the row's integrals
+  // are its luminance sum times them (the same numbers, summed in another order).
+  const bool uniform_rows = layout_.kind() == LayoutKind::kLatLong && !mask && !normal_dir_;
   for (int k = 0; k < n; ++k) {
     const int j = y0 + k;
-    layout_.row_weights(j, omega.data(), up.data(), down.data());
     const std::size_t o = static_cast<std::size_t>(k) * w;
+    if (uniform_rows) {
+      const double sum = row_luminance_sum(r + o, g + o, b + o, w, w_);
+      const double om = layout_.solid_angle(0, j), u = layout_.up_weight(0, j), d = layout_.down_weight(0, j);
+      up_ += sum * u;
+      down_ += sum * d;
+      sum_l_ += sum * om;
+      sum_omega_ += om * w;
+      if (u > d) {
+        sum_l_up_ += sum * om;
+        sum_omega_up_ += om * w;
+      }
+      continue;
+    }
+    layout_.row_weights(j, omega.data(), up.data(), down.data());
     double s_up = 0, s_down = 0, s_l = 0, s_o = 0, s_lu = 0, s_ou = 0, s_n = 0;
     for (int i = 0; i < w; ++i) {
       if (omega[i] <= 0.0) continue;

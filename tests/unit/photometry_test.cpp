@@ -74,6 +74,25 @@ TEST(Photometry, StreamedStripsEqualOnePass) {
   EXPECT_NEAR(strips.luminance_integral(), whole.luminance_integral(), 1e-12 * whole.luminance_integral());
 }
 
+TEST(Photometry, LatLongFastPathEqualsThePerPixelPath) {
+  // An all-ones mask takes the per-pixel path; without it lat-long rows take the row-sum path.
+  const Layout layout(LayoutKind::kLatLong, 130, 65);
+  Image img(130, 65);
+  for (int j = 0; j < 65; ++j)
+    for (int i = 0; i < 130; ++i)
+      for (int c = 0; c < 3; ++c) img.at(c, i, j) = static_cast<float>(1 + (i * 7 + j * 13 + c) % 17);
+  const std::vector<float> ones(130 * 65, 1.0f);
+  PhotometryPass slow(layout, kRec709);
+  slow.add_rows(0, 65, img.plane(0), img.plane(1), img.plane(2), ones.data());
+  const PhotometryPass fast = measure(img, layout, kRec709);
+  // Why 1e-13: the same terms summed in another order.
+  EXPECT_NEAR(fast.horizontal_up() / slow.horizontal_up(), 1.0, 1e-13);
+  EXPECT_NEAR(fast.horizontal_down() / slow.horizontal_down(), 1.0, 1e-13);
+  EXPECT_NEAR(fast.luminance_integral() / slow.luminance_integral(), 1.0, 1e-13);
+  EXPECT_NEAR(fast.upper_luminance_integral() / slow.upper_luminance_integral(), 1.0, 1e-13);
+  EXPECT_NEAR(fast.upper_solid_angle() / slow.upper_solid_angle(), 1.0, 1e-13);
+}
+
 TEST(Photometry, NormalIlluminanceOfUniformSkyIsPi) {
   // Any normal sees a hemisphere of a uniform sphere: π L. Pixel-centre cosines on exact solid
   // angles: the error is second order in pixel size (~1e-4 at 512×256).
