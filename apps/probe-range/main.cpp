@@ -120,9 +120,9 @@ Row analyse(const Options& o, const std::string& path) {
   if (census.nan) defects.push_back(std::to_string(census.nan) + " NaN");
   if (census.inf) defects.push_back(std::to_string(census.inf) + " Inf");
   if (census.negative) defects.push_back(std::to_string(census.negative) + " negative");
-  if (meta.compression == "dwaa" || meta.compression == "dwab" || meta.compression == "b44" ||
-      meta.compression == "b44a" || meta.compression == "pxr24")
-    defects.push_back("lossy " + meta.compression + " compression");
+  const bool lossy = meta.compression == "dwaa" || meta.compression == "dwab" || meta.compression == "b44" ||
+                     meta.compression == "b44a" || meta.compression == "pxr24";
+  if (lossy) defects.push_back("lossy " + meta.compression + " compression");
   std::string why;
   const std::string v = verdict(o, res.whole.dynamic_range_floor1, &why);
   const double need = o.require_dr ? *o.require_dr
@@ -166,8 +166,7 @@ Row analyse(const Options& o, const std::string& path) {
   dj["inf"] = census.inf;
   dj["negative"] = census.negative;
   dj["zero_pixels"] = d.zero_pixels;
-  dj["lossy_compression"] = meta.compression == "dwaa" || meta.compression == "dwab" ||
-                            meta.compression == "b44" || meta.compression == "b44a" || meta.compression == "pxr24";
+  dj["lossy_compression"] = lossy;
   dj["alpha_ignored"] = meta.alpha_ignored;
   j["defects"] = dj;
   json cap;
