@@ -44,11 +44,14 @@ struct Options {
   std::string make_table;
   std::string compare;
   std::string compare_lights;
+  bool no_lights = false;
+  bool light_disks = false;
+  std::vector<std::string> side_by_side;
   std::vector<std::string> extra_spheres;
 };
 
 bool valid_material(const std::string& v) {
-  return v == "lambert" || v == "mirror" || v == "ggx" || (v.rfind("table:", 0) == 0 && v.size() > 6);
+  return v == "lambert" || v == "mirror" || v == "ggx" || v == "dielectric" || (v.rfind("table:", 0) == 0 && v.size() > 6);
 }
 
 SphereMaterial sphere_material(const std::string& name) {
@@ -85,20 +88,34 @@ std::unique_ptr<Lit> load(const Options& o, const std::string& path, const std::
     throw DataError(path, e.what());
   }
   l->k = l->nits.nits_per_unit;
+  // The lights: --lights (--compare-lights), else the ones the map carries (a cut or compensated
+  // map's probe:lights), unless --no-lights.
+  std::optional<LightsDocument> doc;
+  std::string doc_name = lights_path;
   if (!lights_path.empty()) {
-    const LightsDocument doc = read_lights(lights_path);
+    doc = read_lights(lights_path);
+  } else if (!o.no_lights && !l->env.meta.lights_json.empty()) {
+    doc_name = path + " (probe:lights)";
+    doc = parse_lights(l->env.meta.lights_json, doc_name);
+    cli::info("\"" + path + "\": using the " + std::to_string(doc->lights.size()) +
+              " light(s) it carries (probe:lights); --no-lights renders the map alone");
+  }
+  if (doc) {
     // rgb_irradiance is in the lights' probe's pixel units: expressed in this probe's units.
-    const double scale = doc.probe.nits_per_unit / l->k;
+    const double scale = doc->probe.nits_per_unit / l->k;
     if (std::abs(scale - 1) > 1e-9)
-      cli::warn("\"" + lights_path + "\": nits per unit " + num(doc.probe.nits_per_unit, 6) + " differs from the probe's " +
+      cli::warn("\"" + doc_name + "\": nits per unit " + num(doc->probe.nits_per_unit, 6) + " differs from the probe's " +
                 num(l->k, 6) + ": lights rescaled to the probe's units");
-    for (const Light& li : doc.lights) {
+    for (const Light& li : doc->lights) {
       if (li.type != "directional") {
-        cli::warn("\"" + lights_path + "\": light of type \"" + li.type + "\" ignored");
+        cli::warn("\"" + doc_name + "\": light of type \"" + li.type + "\" ignored");
         continue;
       }
-      l->lights.push_back({li.direction, {li.rgb_irradiance[0] * scale, li.rgb_irradiance[1] * scale,
-                                          li.rgb_irradiance[2] * scale}});
+      if (o.light_disks && !(li.angular_radius_deg >= 0 && li.angular_radius_deg < 45))
+        throw DataError(doc_name, "angular_radius_deg " + num(li.angular_radius_deg, 6) + " is not in [0, 45)");
+      l->lights.push_back({li.direction,
+                           {li.rgb_irradiance[0] * scale, li.rgb_irradiance[1] * scale, li.rgb_irradiance[2] * scale},
+                           o.light_disks ? li.angular_radius_deg : 0.0});
     }
   }
   if (first && std::abs(first->k / l->k - 1) > 1e-9)
@@ -164,6 +181,72 @@ int validate(const Options& o, const Lit& l) {
   return status;
 }
 
+// A and B side by side in one image (B in A's units when both carry their nits per unit).
+Image side_by_side(const Image& a, const Image& b, double b_scale) {
+  Image img(a.width() + b.width(), a.height());
+  for (int ch = 0; ch < 3; ++ch)
+    for (int y = 0; y < a.height(); ++y) {
+      for (int x = 0; x < a.width(); ++x) img.at(ch, x, y) = a.at(ch, x, y);
+      for (int x = 0; x < b.width(); ++x) img.at(ch, a.width() + x, y) = static_cast<float>(b.at(ch, x, y) * b_scale);
+    }
+  img.meta.nits_per_unit = a.meta.nits_per_unit;
+  img.meta.colorspace = a.meta.colorspace;
+  return img;
+}
+
+// Writes the image (-o) and its preview (--png), each only if asked for; both were opened.
+void write_outputs(const Options& o, const Image& img, std::unique_ptr<AtomicOutput>& out,
+                   std::unique_ptr<AtomicOutput>& png_out) {
+  if (out) {
+    WriteOptions wo;
+    wo.half = false;
+    for (const auto& n : write_image(*out, img, wo)) cli::note("\"" + o.output + "\": " + n);
+  }
+  if (png_out) {
+    PreviewOptions po;
+    po.auto_exposure = !o.exposure_ev.has_value();
+    po.exposure_ev = o.exposure_ev.value_or(0.0);
+    po.colorspace = img.meta.colorspace.value_or("lin_rec709");
+    po.threads = o.common.threads;
+    write_preview(png_out->temp_path(), img, po);
+  }
+  if (out) out->commit();
+  if (png_out) png_out->commit();
+}
+
+// --side-by-side A B: two rendered images (of the same height) in one, like --compare but
+// without rendering: for renders made apart, e.g. by a Makefile.
+int compose(const Options& o) {
+  const cli::CommonOptions& c = o.common;
+  if (!o.input.empty() || !o.compare.empty() || o.validate)
+    throw UsageError("--side-by-side takes two rendered images instead of a probe (not with a probe, --compare or --validate)");
+  if (o.output.empty() && o.png.empty()) throw UsageError("--side-by-side needs -o and/or --png");
+  std::unique_ptr<AtomicOutput> out, png_out;
+  if (!o.output.empty()) out = std::make_unique<AtomicOutput>(o.output);
+  if (!o.png.empty()) png_out = std::make_unique<AtomicOutput>(o.png);
+  ReadOptions ro = c.read_options();
+  std::vector<Image> imgs;
+  for (const std::string& path : o.side_by_side) {
+    PixelCensus census;
+    imgs.push_back(read_image(path, ro, &census));
+    cli::report_census(path, census, imgs.back().meta);
+  }
+  const Image& a = imgs[0];
+  const Image& b = imgs[1];
+  if (a.height() != b.height())
+    throw DataError(o.side_by_side[1], "is " + std::to_string(b.height()) + " pixels high, \"" + o.side_by_side[0] +
+                                           "\" " + std::to_string(a.height()) + ": renders of one scene have one height");
+  double scale = 1;
+  if (a.meta.nits_per_unit && b.meta.nits_per_unit) scale = *b.meta.nits_per_unit / *a.meta.nits_per_unit;
+  else if (a.meta.nits_per_unit || b.meta.nits_per_unit)
+    cli::warn("only one image carries probe:nitsPerUnit: shown side by side unscaled");
+  if (std::abs(scale - 1) > 1e-9) cli::note("\"" + o.side_by_side[1] + "\": shown in the first image's units (x" + num(scale, 6) + ")");
+  Image img = side_by_side(a, b, scale);
+  if (!img.meta.colorspace) img.meta.colorspace = c.colorspace ? *c.colorspace : std::string("lin_rec709");
+  write_outputs(o, img, out, png_out);
+  return kExitOk;
+}
+
 int run_render(Options& o) {
   const cli::CommonOptions& c = o.common;
   cli::set_verbosity(c.quiet, c.verbose);
@@ -183,6 +266,7 @@ int run_render(Options& o) {
     out.commit();
     return kExitOk;
   }
+  if (!o.side_by_side.empty()) return compose(o);
   if (o.input.empty()) throw UsageError("input is required");
   const SphereMaterial first = sphere_material(o.material);
   s.material = first.kind;
@@ -206,6 +290,13 @@ int run_render(Options& o) {
   lit.push_back(load(o, o.input, o.lights, nullptr));
   if (!o.compare.empty()) lit.push_back(load(o, o.compare, o.compare_lights, lit.front().get()));
   int status = kExitOk;
+  bool mirror = s.material == MaterialKind::kMirror;
+  for (const SphereMaterial& m : s.extra_spheres) mirror = mirror || m.kind == MaterialKind::kMirror;
+  bool delta = false;
+  for (const auto& l : lit)
+    for (const RenderLight& li : l->lights) delta = delta || (s.sun_radius_deg == 0 && li.radius_deg == 0);
+  if (mirror && delta)
+    cli::info("delta lights are not seen in a mirror (they have no size): --light-disks or --sun-radius-deg shows them");
 
   if (o.validate)
     for (const auto& l : lit)
@@ -224,35 +315,11 @@ int run_render(Options& o) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cli::info("rendered " + std::string(lit.size() > 1 ? "2 x " : "") + std::to_string(s.width) + "x" +
               std::to_string(s.height) + " at " + std::to_string(s.spp) + " spp in " + num(secs, 3) + " s");
-    Image img;
-    if (imgs.size() == 1) {
-      img = std::move(imgs.front());
-    } else {
-      // Side by side, the comparison probe in the first probe's units (same luminance scale).
-      img = Image(2 * s.width, s.height);
-      const double scale = lit[1]->k / lit[0]->k;
-      for (int ch = 0; ch < 3; ++ch)
-        for (int y = 0; y < s.height; ++y)
-          for (int x = 0; x < s.width; ++x) {
-            img.at(ch, x, y) = imgs[0].at(ch, x, y);
-            img.at(ch, s.width + x, y) = static_cast<float>(imgs[1].at(ch, x, y) * scale);
-          }
-    }
+    // The comparison probe in the first probe's units (one luminance scale, one exposure).
+    Image img = imgs.size() == 1 ? std::move(imgs.front()) : side_by_side(imgs[0], imgs[1], lit[1]->k / lit[0]->k);
     img.meta.nits_per_unit = lit[0]->k;
     img.meta.colorspace = c.colorspace ? *c.colorspace : lit[0]->env.meta.colorspace.value_or("lin_rec709");
-    WriteOptions wo;
-    wo.half = false;
-    for (const auto& n : write_image(*out, img, wo)) cli::note("\"" + o.output + "\": " + n);
-    if (png_out) {
-      PreviewOptions po;
-      po.auto_exposure = !o.exposure_ev.has_value();
-      po.exposure_ev = o.exposure_ev.value_or(0.0);
-      po.colorspace = *img.meta.colorspace;
-      po.threads = c.threads;
-      write_preview(png_out->temp_path(), img, po);
-    }
-    out->commit();
-    if (png_out) png_out->commit();
+    write_outputs(o, img, out, png_out);
   }
   return status;
 }
@@ -266,10 +333,17 @@ int main(int argc, char** argv) {
                "probe-render-sphere"};
   RenderSettings& s = o.s;
   app.add_option("input", o.input, "Probe (any layout; - for stdin)");
-  app.add_option("--lights", o.lights, "Directional lights (probe-lights/1 JSON) added to the map");
+  auto* lights_opt = app.add_option("--lights", o.lights,
+                 "Directional lights (probe-lights/1 JSON) added to the map (default: the ones the map carries)");
   app.add_option("--compare", o.compare,
                  "A second probe rendered beside the first in one image (-o is 2W wide), e.g. before/after extraction");
-  app.add_option("--compare-lights", o.compare_lights, "Directional lights of the --compare probe");
+  app.add_option("--compare-lights", o.compare_lights,
+                 "Directional lights of the --compare probe (default: the ones it carries)");
+  app.add_flag("--no-lights", o.no_lights, "Ignore the lights a map carries (probe:lights): render the map alone")
+      ->excludes(lights_opt);
+  app.add_option("--side-by-side", o.side_by_side,
+                 "Put two rendered images A B side by side in -o / --png (no probe, no rendering)")
+      ->expected(2);
   app.add_option("-o,--output", o.output, "Rendered image (linear EXR, 32-bit float)");
   app.add_option("--png", o.png, "Also write a display preview (OCIO sRGB view)");
   app.add_option("--exposure-ev", o.exposure_ev, "Preview exposure in stops (default: auto, median to mid grey)");
@@ -285,15 +359,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--camera-azimuth-deg", s.camera_azimuth_deg, "Camera map azimuth seen from the sphere")
       ->capture_default_str();
-  app.add_option("--material", o.material, "Sphere material: lambert, mirror, ggx or table:FILE (a probe-brdf/1 table)")
+  app.add_option("--material", o.material,
+                 "Sphere material: lambert, mirror, ggx, dielectric or table:FILE (a probe-brdf/1 table)")
       ->check([](const std::string& v) {
-        return valid_material(v) ? std::string() : "must be lambert, mirror, ggx or table:FILE, not " + v;
+        return valid_material(v) ? std::string() : "must be lambert, mirror, ggx, dielectric or table:FILE, not " + v;
       })
       ->capture_default_str();
   app.add_option("--extra-sphere", o.extra_spheres,
-                 "Another sphere to the right of the first (repeat up to twice): lambert, mirror, ggx or table:FILE")
+                 "Another sphere to the right of the first (repeat up to twice): lambert, mirror, ggx, dielectric or table:FILE")
       ->check([](const std::string& v) {
-        return valid_material(v) ? std::string() : "must be lambert, mirror, ggx or table:FILE, not " + v;
+        return valid_material(v) ? std::string() : "must be lambert, mirror, ggx, dielectric or table:FILE, not " + v;
       })
       ->allow_extra_args(false)
       ->take_all();
@@ -302,11 +377,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lambert", "paint"}));
   app.add_option("--albedo", s.albedo, "Sphere albedo (Lambert) or reflectance F0 (mirror, ggx)")
       ->capture_default_str();
-  app.add_option("--roughness", s.roughness, "GGX alpha")->capture_default_str();
+  app.add_option("--roughness", s.roughness, "GGX alpha (ggx, dielectric)")->capture_default_str();
+  app.add_option("--ior", s.ior, "Refractive index of a dielectric sphere")->capture_default_str();
   auto* ga = app.add_option("--ground-albedo", s.ground_albedo, "Lambertian ground albedo")->capture_default_str();
   app.add_flag("--no-ground", o.no_ground, "No ground plane: the sphere floats in the map")->excludes(ga);
-  app.add_option("--sun-radius-deg", s.sun_radius_deg, "Lights as uniform disks of this angular radius (0: delta)")
-      ->capture_default_str();
+  auto* sr = app.add_option("--sun-radius-deg", s.sun_radius_deg,
+                            "Lights as uniform disks of this angular radius (0: delta)")
+                   ->capture_default_str();
+  app.add_flag("--light-disks", o.light_disks,
+               "Lights as uniform disks of the angular radius their lights file gives (angular_radius_deg)")
+      ->excludes(sr);
   app.add_option("--sampling", o.sampling, "mis (map + BSDF sampling) or bsdf (BSDF sampling only)")
       ->check(CLI::IsMember({"mis", "bsdf"}))
       ->capture_default_str();

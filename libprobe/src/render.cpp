@@ -62,6 +62,7 @@ struct Material {
   MaterialKind kind = MaterialKind::kLambert;
   double albedo = 0.8;
   double alpha = 0.3;
+  double ior = 1.5;
   const BrdfTable* table = nullptr;
   const BrdfSampler* table_sampler = nullptr;
 
@@ -72,21 +73,39 @@ struct Material {
     const double den = c2 * (a2 - 1) + 1;
     return a2 / (kPi * den * den);
   }
+  // Smith's masking of a direction at cosine c (> 0) to the normal.
   double ggx_g1(double c) const {
     const double a2 = alpha * alpha;
     return 2 * c / (c + std::sqrt(a2 + (1 - a2) * c * c));
   }
-  double fresnel(double c) const {
+  double schlick(double c) const {
     const double m = 1 - std::clamp(c, 0.0, 1.0);
     return albedo + (1 - albedo) * m * m * m * m * m;
   }
+  // A microfacet normal about n drawn from D(h) (n·h), the GGX importance sampling.
+  Vec3 ggx_normal(const Vec3& n, double u1, double u2, double* cos_h) const {
+    Vec3 t, b;
+    frame(n, &t, &b);
+    const double a2 = alpha * alpha, phi = 2 * kPi * u2;
+    *cos_h = std::sqrt((1 - u1) / (1 + (a2 - 1) * u1));
+    const double sin_h = std::sqrt(std::max(0.0, 1 - *cos_h * *cos_h));
+    return t * (sin_h * std::cos(phi)) + b * (sin_h * std::sin(phi)) + n * *cos_h;
+  }
+  // The media of a dielectric: wo's (the sphere's when inside) and the other side's.
+  void media(bool inside, double* eta_o, double* eta_t) const {
+    *eta_o = inside ? ior : 1.0;
+    *eta_t = inside ? 1.0 : ior;
+  }
 
-  // f · cos(θi) and the solid-angle pdf of sampling wi; wo, wi unit, away from the surface.
-  void eval(const Vec3& n, const Vec3& wo, const Vec3& wi, Rgb* f_cos, double* pdf) const {
+  // f · |cos θi| and the solid-angle pdf of sampling wi; n faces wo; wo, wi unit, away from the
+  // surface; inside: wo is inside the sphere (dielectric only).
+  void eval(const Vec3& n, const Vec3& wo, const Vec3& wi, bool inside, Rgb* f_cos, double* pdf) const {
     *f_cos = grey(0);
     *pdf = 0;
     const double ci = n.dot(wi), co = n.dot(wo);
-    if (ci <= 0 || co <= 0) return;
+    if (co <= 0) return;
+    if (kind == MaterialKind::kDielectric) return eval_dielectric(n, wo, wi, inside, ci, co, f_cos, pdf);
+    if (ci <= 0) return;
     if (kind == MaterialKind::kLambert) {
       *f_cos = grey(albedo / kPi * ci);
       *pdf = ci / kPi;
@@ -101,25 +120,56 @@ struct Material {
       const double ch = n.dot(h), oh = wo.dot(h);
       if (ch <= 0 || oh <= 0) return;
       const double d = ggx_d(ch);
-      *f_cos = grey(fresnel(wi.dot(h)) * d * ggx_g1(ci) * ggx_g1(co) / (4 * co));
+      *f_cos = grey(schlick(wi.dot(h)) * d * ggx_g1(ci) * ggx_g1(co) / (4 * co));
       *pdf = d * ch / (4 * oh);
     }
   }
 
-  // Samples wi; returns the weight f · cos / pdf (0: absorbed).
-  Rgb sample(const Vec3& n, const Vec3& wo, double u1, double u2, Vec3* wi, double* pdf) const {
-    Vec3 t, b;
-    frame(n, &t, &b);
-    const double phi = 2 * kPi * u2;
+  // Rough dielectric (Walter, Marschner, Li & Torrance 2007): reflection with the exact Fresnel
+  // term, and refraction into the other medium with its (η_o / η_t)² radiance scaling; sampled
+  // by D(h) (n·h), then reflect with probability F, else refract.
+  void eval_dielectric(const Vec3& n, const Vec3& wo, const Vec3& wi, bool inside, double ci, double co, Rgb* f_cos,
+                       double* pdf) const {
+    if (ci == 0) return;
+    double eo, et;
+    media(inside, &eo, &et);
+    if (ci > 0) {
+      const Vec3 h = (wi + wo).normalized();
+      const double ch = n.dot(h), oh = wo.dot(h);
+      if (ch <= 0 || oh <= 0) return;
+      const double f = fresnel_dielectric(oh, eo, et), d = ggx_d(ch);
+      *f_cos = grey(f * d * ggx_g1(ci) * ggx_g1(co) / (4 * co));
+      *pdf = f * d * ch / (4 * oh);
+      return;
+    }
+    Vec3 h = wo * eo + wi * et;  // the generalised half vector (Walter eq. 16), up to sign
+    if (!(h.length() > 1e-12)) return;
+    h.normalize();
+    if (n.dot(h) < 0) h = -h;
+    const double ch = n.dot(h), oh = wo.dot(h), ih = wi.dot(h);
+    if (ch <= 0 || oh <= 0 || ih >= 0) return;  // each direction on its own side of the microfacet
+    const double f = fresnel_dielectric(oh, eo, et), d = ggx_d(ch), g = ggx_g1(co) * ggx_g1(-ci);
+    const double den = eo * oh + et * ih;
+    if (!(den * den > 0)) return;
+    *f_cos = grey(-ih * oh / co * eo * eo * (1 - f) * g * d / (den * den));
+    *pdf = (1 - f) * d * ch * et * et * -ih / (den * den);  // D(h)(n·h) |dω_h / dω_i|
+  }
+
+  // Samples wi; returns the weight f · |cos| / pdf (0: absorbed).
+  Rgb sample(const Vec3& n, const Vec3& wo, bool inside, Rng& rng, Vec3* wi, double* pdf) const {
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    *pdf = 0;
     if (kind == MaterialKind::kTable) {
-      *pdf = 0;
       if (n.dot(wo) <= 0 || !table_sampler->sample(n, wo, u1, u2, wi)) return grey(0);
       Rgb fc;
-      eval(n, wo, *wi, &fc, pdf);
+      eval(n, wo, *wi, inside, &fc, pdf);
       if (!(*pdf > 0)) return grey(0);
       return {fc[0] / *pdf, fc[1] / *pdf, fc[2] / *pdf};
     }
     if (kind == MaterialKind::kLambert) {
+      Vec3 t, b;
+      frame(n, &t, &b);
+      const double phi = 2 * kPi * u2;
       const double r = std::sqrt(u1), z = std::sqrt(std::max(0.0, 1 - u1));
       *wi = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * z;
       *pdf = z / kPi;
@@ -128,21 +178,42 @@ struct Material {
     }
     if (kind == MaterialKind::kMirror) {
       *wi = reflect(wo, n);
-      *pdf = 0;
       return grey(albedo);
     }
-    const double a2 = alpha * alpha;
-    const double cos_h = std::sqrt((1 - u1) / (1 + (a2 - 1) * u1));
-    const double sin_h = std::sqrt(std::max(0.0, 1 - cos_h * cos_h));
-    const Vec3 h = t * (sin_h * std::cos(phi)) + b * (sin_h * std::sin(phi)) + n * cos_h;
-    const double oh = wo.dot(h);
-    if (oh <= 0) return grey(0);
-    *wi = reflect(wo, h);
-    const double ci = n.dot(*wi), co = n.dot(wo);
-    if (ci <= 0 || co <= 0) return grey(0);
-    *pdf = ggx_d(cos_h) * cos_h / (4 * oh);
-    return grey(fresnel(wi->dot(h)) * ggx_g1(ci) * ggx_g1(co) * oh / (co * cos_h));
+    double cos_h;
+    const Vec3 h = ggx_normal(n, u1, u2, &cos_h);
+    const double oh = wo.dot(h), co = n.dot(wo);
+    if (oh <= 0 || co <= 0) return grey(0);
+    if (kind == MaterialKind::kGgx) {
+      *wi = reflect(wo, h);
+      const double ci = n.dot(*wi);
+      if (ci <= 0) return grey(0);
+      *pdf = ggx_d(cos_h) * cos_h / (4 * oh);
+      return grey(schlick(wi->dot(h)) * ggx_g1(ci) * ggx_g1(co) * oh / (co * cos_h));
+    }
+    double eo, et;
+    media(inside, &eo, &et);
+    const double f = fresnel_dielectric(oh, eo, et);
+    if (rng.uniform() < f) {
+      *wi = reflect(wo, h);
+      const double ci = n.dot(*wi);
+      if (ci <= 0) return grey(0);
+      *pdf = f * ggx_d(cos_h) * cos_h / (4 * oh);
+      return grey(ggx_g1(ci) * ggx_g1(co) * oh / (co * cos_h));
+    }
+    const double eta = eo / et, cos_t = std::sqrt(std::max(0.0, 1 - eta * eta * (1 - oh * oh)));
+    *wi = (h * (eta * oh - cos_t) - wo * eta).normalized();
+    const double ci = n.dot(*wi), ih = wi->dot(h);
+    if (ci >= 0 || ih >= 0) return grey(0);
+    const double den = eo * oh + et * ih;
+    *pdf = (1 - f) * ggx_d(cos_h) * cos_h * et * et * -ih / (den * den);
+    return grey(ggx_g1(co) * ggx_g1(-ci) * oh * eo * eo / (co * cos_h * et * et));
   }
+};
+
+// A light's disk (radius > 0): cos r, its solid angle, and L_disk / E = 1 / (π sin² r).
+struct Cone {
+  double cos_r = 1, omega = 0, scale = 0;
 };
 
 }  // namespace
@@ -151,7 +222,18 @@ MaterialKind parse_material(const std::string& name) {
   if (name == "lambert") return MaterialKind::kLambert;
   if (name == "mirror") return MaterialKind::kMirror;
   if (name == "ggx") return MaterialKind::kGgx;
-  throw UsageError("unknown material \"" + name + "\" (lambert, mirror, ggx)");
+  if (name == "dielectric") return MaterialKind::kDielectric;
+  throw UsageError("unknown material \"" + name + "\" (lambert, mirror, ggx, dielectric)");
+}
+
+double fresnel_dielectric(double cos_i, double eta_i, double eta_t) {
+  cos_i = std::clamp(cos_i, 0.0, 1.0);
+  const double sin_t2 = (eta_i / eta_t) * (eta_i / eta_t) * (1 - cos_i * cos_i);
+  if (sin_t2 >= 1) return 1;
+  const double cos_t = std::sqrt(1 - sin_t2);
+  const double rs = (eta_i * cos_i - eta_t * cos_t) / (eta_i * cos_i + eta_t * cos_t);
+  const double rp = (eta_t * cos_i - eta_i * cos_t) / (eta_t * cos_i + eta_i * cos_t);
+  return (rs * rs + rp * rp) / 2;
 }
 
 void check_settings(const RenderSettings& s) {
@@ -167,6 +249,7 @@ void check_settings(const RenderSettings& s) {
   need(s.albedo >= 0 && s.albedo <= 1, "--albedo must be in [0, 1]");
   need(s.ground_albedo >= 0 && s.ground_albedo <= 1, "--ground-albedo must be in [0, 1]");
   need(s.roughness > 0 && s.roughness <= 1, "--roughness must be in (0, 1]");
+  need(s.ior > 1 && s.ior <= 4, "--ior must be in (1, 4]");
   need(s.sun_radius_deg >= 0 && s.sun_radius_deg < 45, "--sun-radius-deg must be in [0, 45)");
   need(s.threads >= 0, "--threads must be >= 0");
   need(s.material != MaterialKind::kTable || s.table, "--material table: no table given");
@@ -209,7 +292,7 @@ struct Scene::Impl {
   std::vector<Vec3> centres;
   std::vector<Material> mats;  // one per sphere
   std::vector<std::unique_ptr<BrdfSampler>> table_samplers;
-  double cone_cos = 1, cone_omega = 0, disk_scale = 0;  // disk lights: cos r, Ω, 1/(π sin² r)
+  std::vector<Cone> cones;  // one per light
 
   Impl(const Image& e, const Layout& l, const std::array<double, 3>& w, std::vector<RenderLight> li,
        const RenderSettings& st)
@@ -222,6 +305,7 @@ struct Scene::Impl {
       m.kind = k.kind;
       m.albedo = s.albedo;
       m.alpha = s.roughness;
+      m.ior = s.ior;
       if (k.kind == MaterialKind::kTable) {
         m.table = k.table.get();
         table_samplers.push_back(std::make_unique<BrdfSampler>(*k.table));
@@ -231,11 +315,15 @@ struct Scene::Impl {
     }
     ground_mat.kind = MaterialKind::kLambert;
     ground_mat.albedo = s.ground_albedo;
-    if (s.sun_radius_deg > 0) {
-      const double r = s.sun_radius_deg * kPi / 180;
-      cone_cos = std::cos(r);
-      cone_omega = 2 * kPi * (1 - cone_cos);
-      disk_scale = 1 / (kPi * std::sin(r) * std::sin(r));
+    for (const RenderLight& l : lights) {
+      Cone c;
+      const double r = (s.sun_radius_deg > 0 ? s.sun_radius_deg : l.radius_deg) * kPi / 180;
+      if (r > 0) {
+        c.cos_r = std::cos(r);
+        c.omega = 2 * kPi * (1 - c.cos_r);
+        c.scale = 1 / (kPi * std::sin(r) * std::sin(r));
+      }
+      cones.push_back(c);
     }
   }
 
@@ -291,40 +379,45 @@ struct Scene::Impl {
     return false;
   }
 
-  // Radiance along a path that starts at surface point (p, n) seen from wo with material m and
+  // Radiance along a path that starts at surface point hit seen from wo with material m and
   // throughput beta; adds into L. From the camera, start with the first hit.
   void shade(Hit hit, Vec3 wo, const Material* m, Rgb beta, Rng& rng, std::array<double, 3>& L) const {
     const bool mis = s.sampling == SamplingMode::kMis && sampler.usable();
     for (int depth = 0;; ++depth) {
-      Vec3 n = hit.n;
-      if (n.dot(wo) < 0) n = -n;
-      const Vec3 p = hit.p + n * (kEps * 10 * (1 + hit.p.length()));
+      const bool inside = hit.n.dot(wo) < 0;  // hit.n is the outward normal
+      const Vec3 n = inside ? -hit.n : hit.n;
+      const Vec3 off = n * (kEps * 10 * (1 + hit.p.length()));
+      // Rays leave from the side of the surface they go to (a refracted one from the far side).
+      auto origin = [&](const Vec3& d) { return d.dot(n) >= 0 ? hit.p + off : hit.p - off; };
       if (!m->delta()) {
         // Next-event estimation: the lights, then the map.
-        for (const RenderLight& l : lights) {
+        for (std::size_t k = 0; k < lights.size(); ++k) {
+          const RenderLight& l = lights[k];
+          const Cone& cone = cones[k];
           Vec3 d = l.direction;
           double scale = 1;
-          if (disk_scale > 0) {
+          if (cone.scale > 0) {
             Vec3 t, b;
             frame(l.direction, &t, &b);
-            const double z = 1 - rng.uniform() * (1 - cone_cos), r = std::sqrt(std::max(0.0, 1 - z * z));
+            const double z = 1 - rng.uniform() * (1 - cone.cos_r), r = std::sqrt(std::max(0.0, 1 - z * z));
             const double phi = 2 * kPi * rng.uniform();
             d = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + l.direction * z;
-            scale = disk_scale * cone_omega;  // L_disk / pdf
+            scale = cone.scale * cone.omega;  // L_disk / pdf
           }
           Rgb fc;
           double pb;
-          m->eval(n, wo, d, &fc, &pb);
-          if (!positive(fc) || occluded(p, d)) continue;
+          m->eval(n, wo, d, inside, &fc, &pb);
+          if (!positive(fc) || occluded(origin(d), d)) continue;
           for (int c = 0; c < 3; ++c) L[c] += beta[c] * fc[c] * scale * l.irradiance[c];
         }
         if (mis) {
           EnvSample e;
-          if (sampler.sample(rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform(), &e)) {
+          const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform(), u4 = rng.uniform();
+          if (sampler.sample(u1, u2, u3, u4, &e)) {
             Rgb fc;
             double pb;
-            m->eval(n, wo, e.direction, &fc, &pb);
-            if (positive(fc) && !occluded(p, e.direction)) {
+            m->eval(n, wo, e.direction, inside, &fc, &pb);
+            if (positive(fc) && !occluded(origin(e.direction), e.direction)) {
               const double w = e.pdf * e.pdf / (e.pdf * e.pdf + pb * pb);
               const auto le = pixel(e.x, e.y);  // the pixel whose probability e.pdf is
               for (int c = 0; c < 3; ++c) L[c] += beta[c] * fc[c] * le[c] * w / e.pdf;
@@ -335,11 +428,11 @@ struct Scene::Impl {
       if (depth + 1 >= s.max_depth) return;
       Vec3 wi;
       double pb = 0;
-      const Rgb weight = m->sample(n, wo, rng.uniform(), rng.uniform(), &wi, &pb);
+      const Rgb weight = m->sample(n, wo, inside, rng, &wi, &pb);
       if (!positive(weight)) return;
       for (int c = 0; c < 3; ++c) beta[c] *= weight[c];
       Hit next;
-      if (!intersect(p, wi, &next)) {
+      if (!intersect(origin(wi), wi, &next)) {
         escape(wi, m->delta(), pb, beta, L);
         return;
       }
@@ -361,10 +454,10 @@ struct Scene::Impl {
       w = pb * pb / (pb * pb + pl * pl);
     }
     for (int c = 0; c < 3; ++c) L[c] += beta[c] * w * le[c];
-    if (delta && disk_scale > 0)
-      for (const RenderLight& l : lights)
-        if (d.dot(l.direction) >= cone_cos)
-          for (int c = 0; c < 3; ++c) L[c] += beta[c] * disk_scale * l.irradiance[c];
+    if (delta)
+      for (std::size_t k = 0; k < lights.size(); ++k)
+        if (cones[k].scale > 0 && d.dot(lights[k].direction) >= cones[k].cos_r)
+          for (int c = 0; c < 3; ++c) L[c] += beta[c] * cones[k].scale * lights[k].irradiance[c];
   }
 
   std::array<double, 3> camera_sample(const Vec3& origin, const Vec3& dir, Rng& rng) const {
@@ -384,6 +477,7 @@ Scene::Scene(const Image& env, const Layout& layout, const std::array<double, 3>
   check_settings(settings);
   for (RenderLight& l : lights) {
     if (!(l.direction.length() > 0)) throw DataError("", "a light has a zero direction");
+    if (!(l.radius_deg >= 0 && l.radius_deg < 45)) throw DataError("", "a light's angular radius is not in [0, 45) degrees");
     l.direction.normalize();
   }
   impl_ = std::make_unique<Impl>(env, layout, weights, std::move(lights), settings);
@@ -454,10 +548,12 @@ std::array<double, 3> Scene::irradiance(const Vec3& p, const Vec3& n, long n_sam
 std::array<double, 3> Scene::lights_irradiance(const Vec3& normal) const {
   const Vec3 n = normal.normalized();
   std::array<double, 3> e{0, 0, 0};
-  for (const RenderLight& l : impl_->lights) {
+  for (std::size_t k = 0; k < impl_->lights.size(); ++k) {
+    const RenderLight& l = impl_->lights[k];
+    const Cone& cone = impl_->cones[k];
     double f;
-    const double sin_r = std::sqrt(std::max(0.0, 1 - impl_->cone_cos * impl_->cone_cos));
-    if (impl_->disk_scale == 0 || n.dot(l.direction) >= sin_r || n.dot(l.direction) <= -sin_r) {
+    const double sin_r = std::sqrt(std::max(0.0, 1 - cone.cos_r * cone.cos_r));
+    if (cone.scale == 0 || n.dot(l.direction) >= sin_r || n.dot(l.direction) <= -sin_r) {
       // Delta light, or a cap wholly on one side of the horizon: ∫ cos over it = π sin² r (n·d).
       f = std::max(0.0, n.dot(l.direction));
     } else {
@@ -468,13 +564,12 @@ std::array<double, 3> Scene::lights_irradiance(const Vec3& normal) const {
       double acc = 0;
       for (int a = 0; a < nz; ++a)
         for (int q = 0; q < np; ++q) {
-          const double z = 1 - (a + 0.5) / nz * (1 - impl_->cone_cos), r = std::sqrt(1 - z * z);
+          const double z = 1 - (a + 0.5) / nz * (1 - cone.cos_r), r = std::sqrt(1 - z * z);
           const double phi = 2 * kPi * (q + 0.5) / np;
           const Vec3 d = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + l.direction * z;
           acc += std::max(0.0, n.dot(d));
         }
-      f = acc / (nz * np);  // mean cos; × Ω × L_disk = × Ω / (π sin² r) with E normalised below
-      f *= impl_->cone_omega * impl_->disk_scale;
+      f = acc / (nz * np) * cone.omega * cone.scale;  // mean cos × Ω × L_disk / E
     }
     for (int c = 0; c < 3; ++c) e[c] += l.irradiance[c] * f;
   }

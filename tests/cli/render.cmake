@@ -75,3 +75,34 @@ cli_test(render.too-many-spheres RC 64 SETUP "${RS_SKY}"
 cli_test(render.shipped-tables-match-generator RC 0
   CMD "probe-render-sphere --make-table lambert --albedo 0.8 -o l.brdf && probe-render-sphere --make-table paint --albedo 0.8 --roughness 0.1 -o p.brdf"
   CHECK "cmp l.brdf ${PROJECT_SOURCE_DIR}/data/brdf/lambert-0.8.brdf && cmp p.brdf ${PROJECT_SOURCE_DIR}/data/brdf/paint-0.8-0.1.brdf")
+
+# Lights the map carries (a cut map's probe:lights) are used without --lights: the same
+# validation, sample for sample, as with the lights file; --no-lights renders the map alone.
+cli_test(render.embedded-lights RC 0 SETUP "${RS_CUT}"
+  CMD "${RS} in-cut.exr --validate --validate-samples 20000 --json > ok-a.json && ${RS} in-cut.exr --lights in-lights.json --validate --validate-samples 20000 --json -q > ok-b.json"
+  STDERR "\"in-cut.exr\": using the 1 light\\(s\\) it carries \\(probe:lights\\)"
+  CHECK "cmp ok-a.json ok-b.json && grep -q '\"pass\":true}$' ok-a.json")
+cli_test(render.no-lights RC 0 SETUP "${RS_CUT}"
+  CMD "${RS} in-cut.exr --no-lights --validate --validate-samples 20000 --tolerance 0.05 --json -v"
+  STDOUT "\"pass\":true}\n$" STDERR "in-cut.exr.*, 0 light\\(s\\)")
+cli_test(render.no-lights-and-lights RC 64 SETUP "${RS_CUT}" CMD "${RS} in-cut.exr --no-lights --lights in-lights.json -o ok.exr"
+  STDERR "excludes")
+# Two renders made apart, put side by side: the halves are the renders, bit for bit.
+cli_test(render.side-by-side RC 0 SETUP "${RS_CUT}"
+  CMD "${RS} in-cut.exr -o in-a.exr --width 32 --height 24 --spp 2 -q && ${RS} in-sky.exr -o in-b.exr --width 40 --height 24 --spp 2 -q && ${RS} --side-by-side in-a.exr in-b.exr -o ok.exr --png ok.png && oiiotool ok.exr --cut 40x24+32+0 in-b.exr --diff && oiiotool ok.exr --cut 32x24+0+0 in-a.exr --diff"
+  STDOUT "^Computing diff[^\n]*\nPASS\nComputing diff[^\n]*\nPASS\n$" CHECK "test -s ok.png && ${NO_LEFTOVERS}")
+cli_test(render.side-by-side-heights RC 65 SETUP "${RS_SKY} && ${RS} in-sky.exr -o in-a.exr --width 8 --height 8 --spp 1 -q && ${RS} in-sky.exr -o in-b.exr --width 8 --height 6 --spp 1 -q"
+  CMD "${RS} --side-by-side in-a.exr in-b.exr -o ok.exr" STDERR "in-b.exr.*6 pixels high" CHECK "test ! -e ok.exr && ${NO_LEFTOVERS}")
+cli_test(render.side-by-side-with-probe RC 64 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --side-by-side a.exr b.exr -o ok.exr"
+  STDERR "instead of a probe")
+# A rough glass sphere beside a mirror (the lights as disks of the radius the lights file gives,
+# so the mirror shows the sun); without disks a mirror is told it cannot show a delta light.
+cli_test(render.dielectric RC 0 SETUP "${RS_CUT}"
+  CMD "${RS} in-cut.exr --material dielectric --ior 1.5 --roughness 0.05 --extra-sphere mirror --light-disks -o ok.exr --width 48 --height 24 --spp 2 --max-depth 8"
+  STDERR "rendered 48x24 at 2 spp in [0-9.e-]+ s\n$" CHECK "test -s ok.exr && ${NO_LEFTOVERS}")
+cli_test(render.mirror-delta-note RC 0 SETUP "${RS_CUT}"
+  CMD "${RS} in-cut.exr --material mirror -o ok.exr --width 8 --height 8 --spp 1"
+  STDERR "delta lights are not seen in a mirror")
+cli_test(render.bad-ior RC 64 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --material dielectric --ior 0.9 -o ok.exr" STDERR "--ior must be in \\(1, 4\\]")
+cli_test(render.disks-and-radius RC 64 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --light-disks --sun-radius-deg 0.3 -o ok.exr"
+  STDERR "excludes")

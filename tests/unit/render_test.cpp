@@ -336,24 +336,42 @@ TEST(Render, GgxEstimatorsAgree) {
 }
 
 // A disk sun's penumbra on the ground: the rendered direct light against the visible fraction
-// of the disk, computed here by a 100 × 100 midpoint rule over the cap and ray-sphere tests.
-TEST(Render, DiskSunPenumbraMatchesGeometry) {
+// of the disk, computed here by a 100 × 100 midpoint rule over the cap and ray-sphere tests. A
+// wide 1.5° disk at 96², and the real sun (0.27°) at the 512², whose penumbra is a few
+// pixels wide: its width is checked through the pixels' visible fractions and through the
+// sum over the penumbra, which the per-pixel noise cannot hide.
+struct PenumbraCase {
+  double radius_deg;
+  int size;
+  int min_penumbra_pixels;  // how many pixels the geometry puts in the penumbra, at least
+};
+std::ostream& operator<<(std::ostream& os, const PenumbraCase& c) {
+  return os << c.radius_deg << " deg at " << c.size << "^2";
+}
+class DiskSunPenumbra : public ::testing::TestWithParam<PenumbraCase> {};
+
+TEST_P(DiskSunPenumbra, MatchesGeometry) {
+  const PenumbraCase pc = GetParam();
   const Layout layout(LayoutKind::kLatLong, 32, 16);
   const Image env(32, 16);
   const Vec3 d = Vec3(0.4, 0.7, 0.3).normalized();
-  const double radius = 1.5 * kPi / 180;
-  RenderSettings s = small(96);
+  const double radius = pc.radius_deg * kPi / 180;
+  RenderSettings s = small(pc.size);
   s.fov_deg = 50;
   s.camera_elevation_deg = 50;
   s.spp = 256;
   s.jitter = false;
   s.max_depth = 1;
   s.ground_albedo = 0.5;
-  s.sun_radius_deg = 1.5;
+  s.sun_radius_deg = pc.radius_deg;
   const Image img = Scene(env, layout, kW, {{d, {kPi, kPi, kPi}}}, s).render();
   const Vec3 cam = camera_position(s);
   const Vec3 a = d.cross(std::abs(d.x) > 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0)).normalized(), b = d.cross(a);
+  const double lit_value = 0.5 * d.y;
+  // The cosine's spread over the disk: ±tan r · |horizontal part of d| / d_y.
+  const double cos_spread = std::tan(radius) * std::hypot(d.x, d.z) / d.y;
   int penumbra = 0;
+  double sum_got = 0, sum_want = 0, var = 0;
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
       const Vec3 r = camera_ray(s, x + 0.5, y + 0.5);
@@ -366,7 +384,7 @@ TEST(Render, DiskSunPenumbraMatchesGeometry) {
       const double beta = std::acos(std::clamp(toc.normalized().dot(d), -1.0, 1.0)), alpha = std::asin(1 / toc.length());
       if (std::abs(beta - alpha) > 1.01 * radius) {
         const double lit = beta > alpha ? 1.0 : 0.0;
-        EXPECT_NEAR(img.at(1, x, y), lit * 0.5 * d.y, 5 * 0.5 * d.y * 0.025 / 16) << x << "," << y;
+        EXPECT_NEAR(img.at(1, x, y), lit * lit_value, 5 * lit_value * cos_spread / 16) << x << "," << y;
         continue;
       }
       for (int u = 0; u < 100; ++u)
@@ -381,15 +399,26 @@ TEST(Render, DiskSunPenumbraMatchesGeometry) {
       // ρ/π · L_disk · ∫ visible · cos dΩ, L_disk = E / (π sin² r), the rule uniform in Ω.
       const double omega = 2 * kPi * (1 - std::cos(radius));
       const double want = 0.5 / kPi * (1 / std::pow(std::sin(radius), 2)) * omega * vis / 1e4, got = img.at(1, x, y);
-      // One disk sample per spp: binomial noise sqrt(f(1 − f)/256) of the lit value, and the
-      // cosine's spread over the disk (±tan 1.5° · |horizontal part| / d_y < 2.5 %) / sqrt(256);
-      // 5 sd, plus 1e-3 for the midpoint rule's resolution of the edge.
-      const double sd = 0.5 * d.y * std::sqrt((frac * (1 - frac) + 0.025 * 0.025) / s.spp);
-      EXPECT_NEAR(got, want, 5 * sd + 1e-3 * 0.5 * d.y) << x << "," << y;
-      penumbra += frac > 0.02 && frac < 0.98;
+      // One disk sample per spp: binomial noise sqrt(f(1 − f)/256) of the lit value and the
+      // cosine's spread / sqrt(256); 5 sd, plus 1e-3 for the midpoint rule's resolution of the edge.
+      const double sd2 = lit_value * lit_value * (frac * (1 - frac) + cos_spread * cos_spread) / s.spp;
+      EXPECT_NEAR(got, want, 5 * std::sqrt(sd2) + 1e-3 * lit_value) << x << "," << y;
+      if (frac > 0.02 && frac < 0.98) {
+        ++penumbra;
+        sum_got += got;
+        sum_want += want;
+        var += sd2;
+      }
     }
-  EXPECT_GT(penumbra, 40);  // a penumbra several pixels wide is in view
+  EXPECT_GE(penumbra, pc.min_penumbra_pixels);  // a penumbra of the predicted width is in view
+  // The whole penumbra's light: 5 sd of the sum, plus the midpoint rule's 1e-3 per pixel.
+  EXPECT_NEAR(sum_got, sum_want, 5 * std::sqrt(var) + 1e-3 * lit_value * penumbra);
 }
+
+// 1.5° at 96²: 136 penumbra pixels; 0.27° at 512²: 694 (~3 px wide). A disk 1.3× too wide fails
+// both the per-pixel and the sum checks.
+INSTANTIATE_TEST_SUITE_P(Suns, DiskSunPenumbra,
+                         ::testing::Values(PenumbraCase{1.5, 96, 100}, PenumbraCase{0.27, 512, 500}));
 
 // Two more spheres (mirror and GGX) beside a Lambertian one, direct light only: the Lambertian
 // sphere still follows the cosine law where the others neither hide it nor shadow it.
@@ -437,6 +466,99 @@ TEST(Render, ExtraSpheresStandBesideTheFirst) {
   EXPECT_GT(checked, 300);
 }
 
+// Fresnel's equations against textbook values for glass (n = 1.5; Hecht, Optics, §4.6): 4 % at
+// normal incidence; at 45°, R_s = 0.0920 and R_p = 0.0085; R_p = 0 at Brewster's angle
+// atan(1.5); total reflection inside beyond the critical angle asin(1/1.5) = 41.81°. The values
+// are given to 3-4 digits, hence the tolerances.
+TEST(Render, FresnelDielectricMatchesTextbookValues) {
+  EXPECT_NEAR(fresnel_dielectric(1.0, 1.0, 1.5), 0.04, 1e-12);
+  EXPECT_NEAR(fresnel_dielectric(std::cos(kPi / 4), 1.0, 1.5), (0.0920 + 0.0085) / 2, 5e-5);
+  const double brewster = std::atan(1.5);
+  const double rs = std::sin(brewster - std::asin(std::sin(brewster) / 1.5)) /
+                    std::sin(brewster + std::asin(std::sin(brewster) / 1.5));  // Fresnel's sine law
+  EXPECT_NEAR(fresnel_dielectric(std::cos(brewster), 1.0, 1.5), rs * rs / 2, 1e-12);
+  EXPECT_EQ(fresnel_dielectric(std::cos(42.0 * kPi / 180), 1.5, 1.0), 1.0);
+  EXPECT_LT(fresnel_dielectric(std::cos(41.5 * kPi / 180), 1.5, 1.0), 1.0);
+  // The same interface seen from either side reflects alike (Stokes' relations).
+  const double ci = std::cos(0.6), ct = std::sqrt(1 - std::pow(std::sin(0.6) / 1.5, 2));
+  EXPECT_NEAR(fresnel_dielectric(ci, 1.0, 1.5), fresnel_dielectric(ct, 1.5, 1.0), 1e-12);
+}
+
+// A clear (non-absorbing) sphere in a uniform map of radiance L looks exactly like the map: the
+// furnace for a dielectric, which holds only if reflection, refraction, the (η_o/η_t)² radiance
+// scaling inside, the sampling weights and total internal reflection all balance. Mean of the
+// sphere's pixels, with MIS and BSDF-only sampling.
+TEST(Render, FurnaceClearDielectricSphereIsInvisible) {
+  const Layout layout(LayoutKind::kLatLong, 32, 16);
+  const Image env = uniform_map(layout, 2.0f);
+  for (double rough : {0.002, 0.3})
+    for (SamplingMode mode : {SamplingMode::kMis, SamplingMode::kBsdf}) {
+      RenderSettings s = small(32);
+      s.spp = 128;
+      s.ground = false;
+      s.material = MaterialKind::kDielectric;
+      s.roughness = rough;
+      s.max_depth = 64;  // paths trapped by total internal reflection end well before this
+      s.sampling = mode;
+      const Image img = Scene(env, layout, kW, {}, s).render();
+      double sum = 0, sum2 = 0;
+      int n = 0;
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x)
+          if (pixel_on_sphere(s, x, y)) {
+            const double v = img.at(1, x, y);
+            sum += v;
+            sum2 += v * v;
+            ++n;
+          }
+      ASSERT_GT(n, 200);
+      const double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+      // Nearly smooth (α = 0.002): L within 5 standard errors of the mean and 0.05 % (measured
+      // 0.01 %). Rough: a single-scattering microfacet model loses the light that would scatter
+      // again among the microfacets (Heitz et al. 2016), most of it inside the sphere where
+      // facets tilted past the critical angle reflect below the surface (measured here: the
+      // image is 0.74 L at α = 0.3); it must never gain energy.
+      EXPECT_LE(mean, 2.0 + 5 * se) << "roughness " << rough;
+      if (rough < 0.01) EXPECT_NEAR(mean, 2.0, 5 * se + 1e-3) << "roughness " << rough;
+      else EXPECT_GT(mean, 1.2) << "roughness " << rough;  // and the sphere is not black
+    }
+}
+
+// A rough dielectric sphere in a map with a bright band: map + BSDF sampling (MIS) and BSDF
+// sampling alone agree only when the BSDF's sampling density (reflection and refraction) is the
+// one its pdf reports.
+TEST(Render, DielectricEstimatorsAgree) {
+  const Layout layout(LayoutKind::kLatLong, 32, 16);
+  Image env = uniform_map(layout, 1.0f);
+  for (int i = 0; i < 32; ++i) env.at(0, i, 4) = env.at(1, i, 4) = env.at(2, i, 4) = 20.0f;
+  for (double rough : {0.15, 0.5}) {
+    double mean[2], se[2];
+    for (int m = 0; m < 2; ++m) {
+      RenderSettings s = small(32);
+      s.spp = 64;
+      s.ground = false;
+      s.material = MaterialKind::kDielectric;
+      s.roughness = rough;
+      s.max_depth = 16;
+      s.sampling = m == 0 ? SamplingMode::kMis : SamplingMode::kBsdf;
+      const Image img = Scene(env, layout, kW, {}, s).render();
+      double sum = 0, sum2 = 0;
+      int n = 0;
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x)
+          if (pixel_on_sphere(s, x, y)) {
+            const double v = img.at(1, x, y);
+            sum += v;
+            sum2 += v * v;
+            ++n;
+          }
+      mean[m] = sum / n;
+      se[m] = std::sqrt((sum2 / n - mean[m] * mean[m]) / n);  // includes the image's own spread
+    }
+    EXPECT_NEAR(mean[0], mean[1], 4 * std::hypot(se[0], se[1])) << "roughness " << rough;  // 4 combined se
+  }
+}
+
 TEST(Render, BadSettingsAreUsageErrors) {
   const Layout layout(LayoutKind::kLatLong, 32, 16);
   const Image env(32, 16);
@@ -447,6 +569,10 @@ TEST(Render, BadSettingsAreUsageErrors) {
   s.camera_elevation_deg = -60;  // below the ground
   EXPECT_THROW(Scene(env, layout, kW, {}, s), UsageError);
   EXPECT_THROW(parse_material("velvet"), UsageError);
+  EXPECT_EQ(parse_material("dielectric"), MaterialKind::kDielectric);
+  s = small(8);
+  s.ior = 1.0;  // index-matched: no interface
+  EXPECT_THROW(Scene(env, layout, kW, {}, s), UsageError);
   s = small(8);
   s.extra_spheres.assign(3, SphereMaterial{});  // at most two extra
   EXPECT_THROW(Scene(env, layout, kW, {}, s), UsageError);

@@ -19,8 +19,9 @@
 
 namespace probe {
 
-enum class MaterialKind { kLambert, kMirror, kGgx, kTable };
-// Names lambert, mirror, ggx (table:FILE is parsed by the caller); throws UsageError listing them.
+enum class MaterialKind { kLambert, kMirror, kGgx, kDielectric, kTable };
+// Names lambert, mirror, ggx, dielectric (table:FILE is parsed by the caller); throws UsageError
+// listing them.
 MaterialKind parse_material(const std::string& name);
 
 enum class SamplingMode { kMis, kBsdf };  // names mis, bsdf
@@ -28,6 +29,7 @@ enum class SamplingMode { kMis, kBsdf };  // names mis, bsdf
 struct RenderLight {
   Vec3 direction;                    // unit, towards the light
   std::array<double, 3> irradiance;  // RGB irradiance at normal incidence (pixel units × sr)
+  double radius_deg = 0;             // 0: a delta light; > 0: a uniform disk of this angular radius
 };
 
 struct SphereMaterial {
@@ -45,19 +47,24 @@ struct RenderSettings {
   double camera_azimuth_deg = 0;     // map azimuth of the camera seen from the sphere
   MaterialKind material = MaterialKind::kLambert;
   double albedo = 0.8;               // sphere: Lambert albedo, mirror / GGX reflectance (F0)
-  double roughness = 0.3;            // GGX alpha
+  double roughness = 0.3;            // GGX alpha (ggx, dielectric)
+  double ior = 1.5;                  // dielectric: refractive index of the sphere (outside: 1)
   std::shared_ptr<const BrdfTable> table;  // kTable: sampled by BrdfSampler
   // Up to two more spheres (same albedo and roughness), side by side to the camera's right of the
   // first, centres 2.5 radii apart on the ground; the camera then aims at the group's centre.
   std::vector<SphereMaterial> extra_spheres;
   bool ground = true;
   double ground_albedo = 0.18;
-  double sun_radius_deg = 0;         // 0: delta lights; > 0: uniform disks of this radius
+  double sun_radius_deg = 0;         // > 0: every light a uniform disk of this radius (else its own)
   SamplingMode sampling = SamplingMode::kMis;
   std::uint64_t seed = 1;
   int threads = 0;                   // 0: one per core
   bool jitter = true;                // false: every sample through the pixel centre (tests)
 };
+
+// Unpolarised Fresnel reflectance of a smooth interface from index eta_i to eta_t, cos_i the
+// cosine of the angle of incidence (in [0, 1]); 1 under total internal reflection.
+double fresnel_dielectric(double cos_i, double eta_i, double eta_t);
 
 // Checks ranges; throws UsageError naming the option (--spp, --fov-deg, ...).
 void check_settings(const RenderSettings& s);
