@@ -390,6 +390,10 @@ int main(int argc, char** argv) {
   app.add_option("--sampling", o.sampling, "mis (map + BSDF sampling) or bsdf (BSDF sampling only)")
       ->check(CLI::IsMember({"mis", "bsdf"}))
       ->capture_default_str();
+  bool no_split = false;
+  app.add_flag("--no-map-split", no_split,
+               "mis: sample the map as one distribution, even with a sun in it (default: the brightest pixels apart)")
+      ->each([&](const std::string&) { s.split_map = false; });
   app.add_option("--seed", s.seed, "Random seed (images are deterministic per seed)")->capture_default_str();
   app.add_flag("--validate", o.validate,
                "Compare Monte Carlo and analytic illuminance at the sphere's top and on the ground");

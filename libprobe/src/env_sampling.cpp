@@ -50,7 +50,8 @@ double layout_jacobian(const Layout& layout, int i, int j, double x, double y) {
   return dx.cross(dy).length();
 }
 
-EnvSampler::EnvSampler(const Image& img, const Layout& layout, const std::array<double, 3>& weights)
+EnvSampler::EnvSampler(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
+                       double split_threshold)
     : layout_(layout), w_(layout.width()), h_(layout.height()) {
   if (img.width() != w_ || img.height() != h_)
     throw DataError("", "environment image is " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
@@ -67,7 +68,13 @@ EnvSampler::EnvSampler(const Image& img, const Layout& layout, const std::array<
     const std::size_t o = static_cast<std::size_t>(j) * w_;
     for (int i = 0; i < w_; ++i) {
       const double y = weights[0] * r[o + i] + weights[1] * g[o + i] + weights[2] * b[o + i];
-      const double wgt = (std::isfinite(y) && y > 0) ? y * omega[i] : 0.0;
+      double wgt = (std::isfinite(y) && y > 0) ? y * omega[i] : 0.0;
+      if (wgt > 0 && y > split_threshold) {  // the bright part's
+        bright_.push_back(o + i);
+        bright_total_ += wgt;
+        bright_cdf_.push_back(bright_total_);
+        wgt = 0;
+      }
       sum += wgt;
       row[i] = sum;
     }
@@ -88,10 +95,61 @@ EnvSampler::EnvSampler(const Image& img, const Layout& layout, const std::array<
   if (total_ > 0)
     for (double& m : marginal_) m /= total_;
   marginal_[h_] = 1.0;
+  for (double& c : bright_cdf_) c /= bright_total_;
+  if (!bright_cdf_.empty()) bright_cdf_.back() = 1.0;
+}
+
+double bright_threshold(const Image& img, const Layout& layout, const std::array<double, 3>& weights) {
+  // Ω and Y·Ω per 1/16-stop bin of log2 Y, from 2^-64 to 2^64 (brighter or dimmer pixels go
+  // to the end bins).
+  constexpr int kPerStop = 16, kLo = -64, kBins = 128 * kPerStop;
+  std::vector<double> omega_of(kBins, 0.0), power_of(kBins, 0.0);
+  std::vector<double> omega(layout.width());
+  double power = 0, sphere = 0;
+  for (int j = 0; j < layout.height(); ++j) {
+    layout.row_weights(j, omega.data(), nullptr, nullptr);
+    const std::size_t o = static_cast<std::size_t>(j) * layout.width();
+    for (int i = 0; i < layout.width(); ++i) {
+      sphere += omega[i];
+      const double y = weights[0] * img.plane(0)[o + i] + weights[1] * img.plane(1)[o + i] +
+                       weights[2] * img.plane(2)[o + i];
+      if (!(std::isfinite(y) && y > 0) || !(omega[i] > 0)) continue;
+      const int bin = std::clamp(static_cast<int>(std::floor((std::log2(y) - kLo) * kPerStop)), 0, kBins - 1);
+      omega_of[bin] += omega[i];
+      power_of[bin] += y * omega[i];
+      power += y * omega[i];
+    }
+  }
+  if (!(power > 0) || !(sphere > 0)) return HUGE_VAL;
+  const double mean = power / sphere, max_omega = 1e-3 * sphere;
+  double covered = 0, held = 0, threshold = HUGE_VAL;
+  for (int bin = kBins - 1; bin > 0; --bin) {
+    const double lower = std::exp2(kLo + static_cast<double>(bin) / kPerStop);  // the bin's lower edge
+    if (lower < 16 * mean || covered + omega_of[bin] > max_omega) break;
+    covered += omega_of[bin];
+    held += power_of[bin];
+    if (omega_of[bin] > 0) threshold = lower;
+  }
+  // The bins hold [lower, next lower): the part is Y ≥ threshold; EnvSampler takes Y > t, so
+  // one ulp below.
+  return held >= 0.1 * power ? std::nextafter(threshold, 0.0) : HUGE_VAL;
 }
 
 double EnvSampler::pixel_probability(int i, int j) const {
-  if (total_ <= 0 || i < 0 || j < 0 || i >= w_ || j >= h_) return 0.0;
+  if (i < 0 || j < 0 || i >= w_ || j >= h_) return 0.0;
+  if (!bright_.empty()) {
+    const std::uint64_t k = static_cast<std::uint64_t>(j) * w_ + i;
+    const auto it = std::lower_bound(bright_.begin(), bright_.end(), k);
+    if (it != bright_.end() && *it == k) {
+      const std::size_t n = static_cast<std::size_t>(it - bright_.begin());
+      return bright_cdf_[n] - (n > 0 ? bright_cdf_[n - 1] : 0.0);
+    }
+  }
+  return rest_probability(i, j);
+}
+
+double EnvSampler::rest_probability(int i, int j) const {
+  if (total_ <= 0) return 0.0;
   const float* c = cond_.data() + static_cast<std::size_t>(j) * w_;
   const double pc = static_cast<double>(c[i]) - (i > 0 ? static_cast<double>(c[i - 1]) : 0.0);
   return (marginal_[j + 1] - marginal_[j]) * pc;
@@ -137,8 +195,21 @@ bool EnvSampler::sample(double u1, double u2, double u3, double u4, EnvSample* s
   const float* c = cond_.data() + static_cast<std::size_t>(j) * w_;
   const float* cit = std::upper_bound(c, c + w_, static_cast<float>(u2),
                                       [](float a, float b) { return a < b; });
-  int i = std::clamp(static_cast<int>(cit - c), 0, w_ - 1);
-  const double p = pixel_probability(i, j);
+  const int i = std::clamp(static_cast<int>(cit - c), 0, w_ - 1);
+  return sample_in_pixel(i, j, rest_probability(i, j), u3, u4, s);
+}
+
+bool EnvSampler::sample_bright(double u1, double, double u3, double u4, EnvSample* s) const {
+  if (bright_.empty()) return false;
+  const std::size_t k = std::min<std::size_t>(
+      static_cast<std::size_t>(std::upper_bound(bright_cdf_.begin(), bright_cdf_.end(), u1) - bright_cdf_.begin()),
+      bright_.size() - 1);
+  const int i = static_cast<int>(bright_[k] % static_cast<std::uint64_t>(w_));
+  const int j = static_cast<int>(bright_[k] / static_cast<std::uint64_t>(w_));
+  return sample_in_pixel(i, j, bright_cdf_[k] - (k > 0 ? bright_cdf_[k - 1] : 0.0), u3, u4, s);
+}
+
+bool EnvSampler::sample_in_pixel(int i, int j, double p, double u3, double u4, EnvSample* s) const {
   if (!(p > 0)) return false;
   s->x = i;
   s->y = j;
@@ -169,14 +240,14 @@ bool EnvSampler::sample(double u1, double u2, double u3, double u4, EnvSample* s
 }
 
 double EnvSampler::pdf(const Vec3& d) const {
-  if (total_ <= 0) return 0.0;
+  if (!usable()) return 0.0;
   double x, y;
   layout_.image_point(d, &x, &y);
   return pdf_at(x, y);
 }
 
 double EnvSampler::pdf_at(double x, double y) const {
-  if (total_ <= 0) return 0.0;
+  if (!usable()) return 0.0;
   const int i = std::clamp(static_cast<int>(std::floor(x)), 0, w_ - 1);
   const int j = std::clamp(static_cast<int>(std::floor(y)), 0, h_ - 1);
   const double p = pixel_probability(i, j);
@@ -186,7 +257,8 @@ double EnvSampler::pdf_at(double x, double y) const {
 }
 
 std::size_t EnvSampler::memory_bytes() const {
-  return cond_.size() * sizeof(float) + (marginal_.size() + band_z_.size()) * sizeof(double);
+  return cond_.size() * sizeof(float) + (marginal_.size() + band_z_.size()) * sizeof(double) +
+         bright_.size() * (sizeof(std::uint64_t) + sizeof(double));
 }
 
 }  // namespace probe

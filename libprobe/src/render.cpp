@@ -296,7 +296,11 @@ struct Scene::Impl {
 
   Impl(const Image& e, const Layout& l, const std::array<double, 3>& w, std::vector<RenderLight> li,
        const RenderSettings& st)
-      : env(e), layout(l), sampler(e, l, w), lights(std::move(li)), s(st) {
+      : env(e),
+        layout(l),
+        sampler(e, l, w, st.split_map && st.sampling == SamplingMode::kMis ? bright_threshold(e, l, w) : HUGE_VAL),
+        lights(std::move(li)),
+        s(st) {
     centres = sphere_centres(s);
     std::vector<SphereMaterial> kinds{{s.material, s.table}};
     kinds.insert(kinds.end(), s.extra_spheres.begin(), s.extra_spheres.end());
@@ -410,10 +414,11 @@ struct Scene::Impl {
           if (!positive(fc) || occluded(origin(d), d)) continue;
           for (int c = 0; c < 3; ++c) L[c] += beta[c] * fc[c] * scale * l.irradiance[c];
         }
-        if (mis) {
+        // One sample of each part of the map (light splitting, env_sampling.h).
+        for (int part = 0; mis && part < sampler.parts(); ++part) {
           EnvSample e;
           const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform(), u4 = rng.uniform();
-          if (sampler.sample(u1, u2, u3, u4, &e)) {
+          if (part == 0 ? sampler.sample(u1, u2, u3, u4, &e) : sampler.sample_bright(u1, u2, u3, u4, &e)) {
             Rgb fc;
             double pb;
             m->eval(n, wo, e.direction, inside, &fc, &pb);

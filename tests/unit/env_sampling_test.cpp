@@ -18,7 +18,7 @@ constexpr double kPi = 3.14159265358979323846;
 const std::array<double, 3> kW{0.2126, 0.7152, 0.0722};
 
 // A map with smooth variation, a hot spot (a "sun") and colour; every pixel positive.
-Image test_map(const Layout& layout, double sun_gain) {
+Image test_map(const Layout& layout, double sun_gain, double sun_cos = 0.995) {
   Image img(layout.width(), layout.height());
   for (int j = 0; j < layout.height(); ++j)
     for (int i = 0; i < layout.width(); ++i) {
@@ -26,7 +26,7 @@ Image test_map(const Layout& layout, double sun_gain) {
       if (!layout.pixel_direction(i, j, &d)) continue;
       const double base = 1.2 + 0.8 * d.y + 0.3 * std::sin(3 * d.x);
       const Vec3 sun(0.3, 0.8, -0.52);
-      const double s = (d.dot(sun.normalized()) > 0.995) ? sun_gain : 0.0;
+      const double s = (d.dot(sun.normalized()) > sun_cos) ? sun_gain : 0.0;
       img.at(0, i, j) = static_cast<float>(base * 1.1 + s);
       img.at(1, i, j) = static_cast<float>(base + s);
       img.at(2, i, j) = static_cast<float>(base * 0.7 + s);
@@ -138,6 +138,74 @@ TEST_P(EnvSamplingLayouts, HorizontalIlluminanceMatchesPhotometryPass) {
   EXPECT_LT(se, 0.01 * ref);  // importance sampling by luminance keeps the hot spot cheap
 }
 
+// A split map (light splitting): the two parts partition the pixels, each part's probabilities
+// follow its pixels' luminance × solid angle, each sampler's density is exact (∫ pdf dΩ over the
+// sphere = 2, one per part; E[1/pdf] over each part's samples = its solid angle), and the two
+// estimates of the horizontal illuminance add up to PhotometryPass's exact band sums.
+TEST_P(EnvSamplingLayouts, SplitPartsAreExactAndAddUp) {
+  int w, h;
+  default_size(GetParam(), 128, &w, &h);
+  const Layout layout(GetParam(), w, h);
+  const Image img = test_map(layout, 2000.0, std::cos(3 * kPi / 180));  // a 3° sun: 0.07 % of the sphere
+  const double t = bright_threshold(img, layout, kW);
+  ASSERT_TRUE(std::isfinite(t));
+  EnvSampler s(img, layout, kW, t);
+  ASSERT_EQ(s.parts(), 2);
+  double omega[2] = {0, 0}, total[2] = {0, 0};
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const int part = lum(img, i, j) > t ? 1 : 0;
+      omega[part] += layout.solid_angle(i, j);
+      total[part] += lum(img, i, j) * layout.solid_angle(i, j);
+    }
+  for (int j = 0; j < h; j += 3)
+    for (int i = 0; i < w; i += 3) {
+      const int part = lum(img, i, j) > t ? 1 : 0;
+      EXPECT_NEAR(s.pixel_probability(i, j), lum(img, i, j) * layout.solid_angle(i, j) / total[part], 1e-6);
+    }
+  EXPECT_NEAR(s.part_total(0), total[0], 1e-9 * total[0]);
+  EXPECT_NEAR(s.part_total(1), total[1], 1e-9 * total[1]);
+  EXPECT_LT(omega[1], 1e-3 * 4 * kPi * 1.0001);  // the bright part is at most 0.1 % of the sphere
+  const double ref = measure(img, layout, kW).horizontal_up();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int n = 200000;
+  double sum_pdf = 0, sum_pdf2 = 0, e_sum = 0, e_var = 0;
+  const bool disc = GetParam() == LayoutKind::kMirrorBall || GetParam() == LayoutKind::kAngular;
+  for (int part = 0; part < 2; ++part) {
+    double inv = 0, inv2 = 0, v = 0, v2 = 0;
+    for (int k = 0; k < n; ++k) {
+      EnvSample e;
+      const double u1 = u(rng), u2 = u(rng), u3 = u(rng), u4 = u(rng);
+      if (!(part == 0 ? s.sample(u1, u2, u3, u4, &e) : s.sample_bright(u1, u2, u3, u4, &e))) continue;
+      ASSERT_EQ(lum(img, e.x, e.y) > t ? 1 : 0, part);
+      if (k < 1000) EXPECT_NEAR(s.pdf(e.direction), e.pdf, 1e-6 * e.pdf) << k;
+      inv += 1 / e.pdf;
+      inv2 += 1 / (e.pdf * e.pdf);
+      double x, y;
+      layout.image_point(e.direction, &x, &y);
+      const int i = std::min(w - 1, static_cast<int>(x)), j = std::min(h - 1, static_cast<int>(y));
+      const double c = lum(img, i, j) * std::max(0.0, e.direction.y) / e.pdf;
+      v += c;
+      v2 += c * c;
+    }
+    const double m = inv / n, se = std::sqrt((inv2 / n - m * m) / n);
+    // 5 standard errors (+0.5 % of the sphere for the disc rims' approximate area).
+    EXPECT_NEAR(m, omega[part], 5 * se + (disc ? 4 * kPi * 5e-3 : 0.0)) << "part " << part;
+    e_sum += v / n;
+    e_var += (v2 / n - (v / n) * (v / n)) / n;
+  }
+  for (int k = 0; k < n; ++k) {
+    const double z = 1 - 2 * u(rng), phi = 2 * kPi * u(rng), r = std::sqrt(1 - z * z);
+    const double p = 4 * kPi * s.pdf(Vec3(r * std::cos(phi), z, r * std::sin(phi)));
+    sum_pdf += p;
+    sum_pdf2 += p * p;
+  }
+  const double m1 = sum_pdf / n, se1 = std::sqrt((sum_pdf2 / n - m1 * m1) / n);
+  EXPECT_NEAR(m1, 2.0, 5 * se1 + (disc ? 1e-2 : 0.0));
+  EXPECT_NEAR(e_sum, ref, 5 * std::sqrt(e_var) + (disc ? 5e-3 * ref : 0.0));
+}
+
 INSTANTIATE_TEST_SUITE_P(All, EnvSamplingLayouts,
                          ::testing::Values(LayoutKind::kLatLong, LayoutKind::kCubeVCross, LayoutKind::kCubeStrip,
                                            LayoutKind::kMirrorBall, LayoutKind::kAngular));
@@ -157,6 +225,48 @@ TEST(EnvSampling, TablesAreAThirdOfTheFloatImage) {
   EnvSampler s(img, layout, kW);
   EXPECT_LE(s.memory_bytes(), 512u * 256u * 4u + 2 * 257u * 8u);  // a float per pixel + 2 row tables
   EXPECT_LE(s.memory_bytes(), img.pixel_count() * 3 * sizeof(float) / 2);  // ≤ 1× the float image
+}
+
+// The split threshold: a sun (a 0.5° disc of luminance 1e5 in a sky of 1) is split off at
+// every resolution, and only its pixels go to the bright part; a map without a dominant compact
+// source (uniform; a bright patch holding under 10 % of the light; a wide bright region larger
+// than 0.1 % of the sphere) is not split.
+TEST(EnvSampling, BrightThresholdSplitsASunOnly) {
+  for (int w : {256, 2048}) {
+    const Layout layout(LayoutKind::kLatLong, w, w / 2);
+    Image img(w, w / 2);
+    const Vec3 sun = Vec3(0.3, 0.6, -0.5).normalized();
+    const double cos_r = std::cos(0.25 * kPi / 180);
+    int sun_pixels = 0;
+    for (int j = 0; j < w / 2; ++j)
+      for (int i = 0; i < w; ++i) {
+        Vec3 d;
+        layout.pixel_direction(i, j, &d);
+        const bool in_sun = d.dot(sun) > cos_r || (i == static_cast<int>(std::floor((std::atan2(sun.x, -sun.z) / (2 * kPi) + 0.5) * w)) &&
+                                                    j == static_cast<int>(std::floor((0.5 - std::asin(sun.y) / kPi) * w / 2)));
+        sun_pixels += in_sun;
+        for (int c = 0; c < 3; ++c) img.at(c, i, j) = in_sun ? 1e5f : 1.0f;
+      }
+    const double t = bright_threshold(img, layout, kW);
+    ASSERT_TRUE(std::isfinite(t)) << w;
+    EXPECT_GT(t, 1.0);
+    EXPECT_LT(t, 1e5);
+    EnvSampler s(img, layout, kW, t);
+    EXPECT_EQ(s.parts(), 2);
+    EXPECT_NEAR(s.part_total(0), 4 * kPi - s.part_total(1) / 1e5, 1e-3);  // the sky, every pixel of it
+    EXPECT_GE(sun_pixels, 1);
+  }
+  const Layout layout(LayoutKind::kLatLong, 256, 128);
+  Image img(256, 128);
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t k = 0; k < img.pixel_count(); ++k) img.plane(c)[k] = 1.0f;
+  EXPECT_EQ(bright_threshold(img, layout, kW), HUGE_VAL);  // uniform
+  for (int c = 0; c < 3; ++c) img.at(c, 100, 40) = 50.0f;  // one pixel of 50: ~0.01 % of the light
+  EXPECT_EQ(bright_threshold(img, layout, kW), HUGE_VAL);
+  for (int j = 20; j < 60; ++j)
+    for (int i = 0; i < 256; ++i)
+      for (int c = 0; c < 3; ++c) img.at(c, i, j) = 100.0f;  // a bright band: 30 % of the sphere
+  EXPECT_EQ(bright_threshold(img, layout, kW), HUGE_VAL);
 }
 
 TEST(EnvSampling, SizeMismatchIsDataError) {

@@ -559,6 +559,59 @@ TEST(Render, DielectricEstimatorsAgree) {
   }
 }
 
+// The noise claim with good map sampling: a sun left in the map renders about as
+// cleanly as the same sun extracted as a delta light. A 0.5° sun (5·10⁴ × the sky) in a 512²
+// map; the same map with the sun's pixels set to the sky and the sun a light of the irradiance
+// they held. RMSE at 32 spp against each one's 512-spp reference: with light splitting the
+// in-map sun stays within 1.5× of the extracted one (measured 1.02×: 0.0383 vs 0.0377), without
+// it is 4.6× worse (0.175); and the two references agree (the same scene; measured 0.2 %).
+TEST(Render, SplitMapMakesAnInMapSunAlmostAsCleanAsAnExtractedOne) {
+  const Layout layout(LayoutKind::kLatLong, 512, 256);
+  Image sky = uniform_map(layout, 1.0f), cut = uniform_map(layout, 1.0f);
+  const Vec3 sun = Vec3(0.5, 0.6, 0.4).normalized();
+  double e_sun = 0;  // Σ (L − 1) Ω over the sun's pixels: what the light carries
+  double sx, sy;
+  layout.image_point(sun, &sx, &sy);  // the pixel holding the sun's centre is always in it
+  for (int j = 0; j < 256; ++j)
+    for (int i = 0; i < 512; ++i) {
+      Vec3 d;
+      layout.pixel_direction(i, j, &d);
+      if (d.dot(sun) < std::cos(0.25 * kPi / 180) && !(i == static_cast<int>(sx) && j == static_cast<int>(sy))) continue;
+      for (int c = 0; c < 3; ++c) sky.at(c, i, j) = 5e4f;
+      e_sun += (5e4 - 1) * layout.solid_angle(i, j);
+    }
+  const std::vector<RenderLight> lights{{sun, {e_sun, e_sun, e_sun}}};
+  auto render = [&](const Image& env, const std::vector<RenderLight>& li, int spp, bool split, std::uint64_t seed) {
+    RenderSettings s = small(48);
+    s.camera_azimuth_deg = 200;  // the sphere's shadow in view
+    s.camera_elevation_deg = 30;
+    s.spp = spp;
+    s.split_map = split;
+    s.seed = seed;
+    s.max_depth = 3;
+    return Scene(env, layout, kW, li, s).render();
+  };
+  auto rmse = [](const Image& a, const Image& b) {
+    double sum = 0;
+    for (std::size_t k = 0; k < a.pixel_count(); ++k) sum += std::pow(a.plane(1)[k] - b.plane(1)[k], 2);
+    return std::sqrt(sum / a.pixel_count());
+  };
+  auto mean = [](const Image& a) {
+    double sum = 0;
+    for (std::size_t k = 0; k < a.pixel_count(); ++k) sum += a.plane(1)[k];
+    return sum / a.pixel_count();
+  };
+  const Image ref_in = render(sky, {}, 512, true, 99), ref_cut = render(cut, lights, 512, true, 99);
+  const double in_split = rmse(render(sky, {}, 32, true, 1), ref_in);
+  const double in_plain = rmse(render(sky, {}, 32, false, 1), ref_in);
+  const double extracted = rmse(render(cut, lights, 32, true, 1), ref_cut);
+  EXPECT_LT(in_split, 1.5 * extracted) << in_split << " vs " << extracted;
+  EXPECT_GT(in_plain, 2 * in_split) << in_plain << " vs " << in_split;
+  // The references' means: the sun's pixels were a 0.5° disc, the light a point at its centre,
+  // which moves the shadow's edge by < 0.25°: 1 % of the image's mean.
+  EXPECT_NEAR(mean(ref_in), mean(ref_cut), 0.01 * mean(ref_cut));
+}
+
 TEST(Render, BadSettingsAreUsageErrors) {
   const Layout layout(LayoutKind::kLatLong, 32, 16);
   const Image env(32, 16);

@@ -57,6 +57,9 @@ struct RenderSettings {
   double ground_albedo = 0.18;
   double sun_radius_deg = 0;         // > 0: every light a uniform disk of this radius (else its own)
   SamplingMode sampling = SamplingMode::kMis;
+  // mis: sample a map whose light comes mostly from a few bright pixels (a sun left in it) as
+  // two parts, the bright pixels and the rest, one sample each (light splitting, env_sampling.h).
+  bool split_map = true;
   std::uint64_t seed = 1;
   int threads = 0;                   // 0: one per core
   bool jitter = true;                // false: every sample through the pixel centre (tests)
