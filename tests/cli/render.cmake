@@ -106,3 +106,6 @@ cli_test(render.mirror-delta-note RC 0 SETUP "${RS_CUT}"
 cli_test(render.bad-ior RC 64 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --material dielectric --ior 0.9 -o ok.exr" STDERR "--ior must be in \\(1, 4\\]")
 cli_test(render.disks-and-radius RC 64 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --light-disks --sun-radius-deg 0.3 -o ok.exr"
   STDERR "excludes")
+# The map sampled as one distribution (no light splitting) is the same light transport.
+cli_test(render.validate-no-map-split RC 0 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --no-map-split --validate --validate-samples 200000 --json"
+  STDOUT "\"pass\":true}\n$")
