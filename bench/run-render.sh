@@ -109,7 +109,7 @@ if has time; then
       mw=999999 mr0=999999 mr1=999999 mm=0
       for _ in 1 2 3; do
         set -- $(timed "$py" "$ms" render "$dir/${s}_cut.exr" --lights "$dir/${s}_lights.json" --spp "$spp" --seed 1 --threads "$threads" --repeat 2 -o "$dir/mi_${s}_$spp.exr")
-        w=$1 m=$2 j=$3
+        w=$1 m=$2 j=$(tail -n 1 "$dir/t.out")
         r0=$(jget "$j" "d['render_s'][0]") r1=$(jget "$j" "d['render_s'][1]")
         if awk -v a="$w" -v b="$mw" 'BEGIN{exit !(a < b)}'; then mw=$w mm=$m; fi
         mr0=$(awk -v a="$r0" -v b="$mr0" 'BEGIN{print (a < b) ? a : b}')

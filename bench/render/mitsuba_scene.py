@@ -148,7 +148,7 @@ def cmd_render(a):
     print(json.dumps({
         "mitsuba": mi.__version__, "drjit": dr.__version__, "variant": mi.variant(), "threads": a.threads,
         "spp": a.spp, "passes": a.passes, "import_s": round(t_import - t_start, 4), "load_s": round(t1 - t0, 4),
-        "render_s": [round(t, 4) for t in times], "write_s": round(t4 - t3, 4)}))
+        "render_s": [round(t, 4) for t in times], "write_s": round(t4 - t3, 4)}, separators=(",", ":")))
     del img, acc, im, scene  # free the JIT variables before shutdown (no leak report)
 
 
