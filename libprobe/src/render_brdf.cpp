@@ -255,9 +255,17 @@ BrdfTable make_brdf_table(const std::string& kind, double albedo, double roughne
   if (kind != "lambert" && kind != "paint") throw UsageError("unknown table kind \"" + kind + "\" (lambert, paint)");
   BrdfTable t;
   for (int s = 0; s <= 90; s += 10) t.sigma_deg.push_back(s);
-  // ϑ: 0, then steps that halve towards the mirror direction.
+  // ϑ: 0, then steps that halve towards the mirror direction from 180/1024° up, but no wider
+  // than a quarter of the lobe (w / 4) out to 5 w, where interpolating the lobe linearly
+  // between nodes holds its energy to ~1 %; doubling again beyond.
+  const double fine = std::max(180.0 / 1024, roughness * kDeg / 4), lobe_end = 5 * roughness * kDeg;
   t.theta_deg = {0.0};
-  for (double v = 180.0 / 1024; v < 180; v *= 2) t.theta_deg.push_back(v);
+  double v = 180.0 / 1024;
+  while (v < 180) {
+    t.theta_deg.push_back(std::round(v * 1e4) / 1e4);  // 0.0001°: written and read back exactly
+    const double step = v < fine ? v : (v < lobe_end ? fine : v);  // doubling, even, doubling
+    v += step;
+  }
   t.theta_deg.push_back(180);
   for (int p = 0; p <= 360; p += 30) t.phi_deg.push_back(p);
   const double w = roughness;

@@ -52,7 +52,7 @@ endif()
 # rendered; that the Lambert table renders the analytic Lambert is render_brdf_test's.
 cli_test(render.make-table RC 0 SETUP "${RS_SKY}"
   CMD "${RS} --make-table paint --albedo 0.8 --roughness 0.05 -o ok.brdf && ${RS} in-sky.exr --material table:ok.brdf -o ok.exr --width 32 --height 32 --spp 2 -q"
-  CHECK "head -1 ok.brdf | grep -qx 'probe-brdf/1' && grep -q '^theta_deg 0 0.17578125 ' ok.brdf && test -s ok.exr && ${NO_LEFTOVERS}")
+  CHECK "head -1 ok.brdf | grep -qx 'probe-brdf/1' && grep -q '^theta_deg 0 0.1758 0.3516 ' ok.brdf && test -s ok.exr && ${NO_LEFTOVERS}")
 cli_test(render.bad-table RC 65 SETUP "${RS_SKY} && echo nonsense > in.brdf" CMD "${RS} in-sky.exr --material table:in.brdf -o ok.exr"
   STDERR "in.brdf.*probe-brdf/1")
 cli_test(render.missing-table RC 66 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --material table:nope.brdf -o ok.exr"

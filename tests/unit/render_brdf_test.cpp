@@ -56,6 +56,44 @@ TEST(BrdfTable, RoundTripAndTrilinear) {
   EXPECT_NEAR(t.eval(35, 179.9, 359)[0], 0.30 * 0.8, 1e-6);  // far from the lobe: the red base
 }
 
+// Energy of the shipped tables: the directional albedo a(σ) = (1/π) ∫ B(σ, view) cos θ_view dω
+// by a midpoint rule over the view hemisphere (independent of the sampler). The Lambert table:
+// its albedo 0.8 exactly (∫ cos dω = π). The paint table (0.8, w = 0.1 rad): never above 1 (no
+// energy created), and the analytic value of its formula, base + ½ · 0.8 · cos σ for the red
+// coat (the Gaussian lobe holds π · ½ albedo about the mirror direction, where cos θ_view ≈
+// cos σ to w²/2 = 0.5 %), within 2 % while the whole lobe is above the horizon (σ ≤ 70°):
+// measured 0.2-0.5 %, the error of interpolating the lobe linearly between ϑ nodes. (The
+// generator's earlier grid, doubling its step away from the mirror, gave the lobe 25 % too
+// much energy; this test caught it.)
+TEST(BrdfTable, ShippedTablesConserveEnergy) {
+  for (const char* kind : {"lambert", "paint"}) {
+    const BrdfTable t = make_brdf_table(kind, 0.8, 0.1);
+    for (double sigma : {0.0, 30.0, 50.0, 70.0, 85.0}) {
+      const double sr = sigma * kPi / 180;
+      const Vec3 n(0, 0, 1), wi(std::sin(sr), 0, std::cos(sr));
+      std::array<double, 3> a{0, 0, 0};
+      const int nt = 720, np = 720;  // 0.125° in θ, 0.5° in φ: resolves a 5.7° lobe
+      for (int it = 0; it < nt; ++it)
+        for (int ip = 0; ip < np; ++ip) {
+          const double th = (it + 0.5) / nt * kPi / 2, ph = (ip + 0.5) / np * 2 * kPi;
+          const Vec3 wo(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+          double s, tt, p;
+          brdf_coordinates(n, wi, wo, &s, &tt, &p);
+          const auto b = t.eval(s, tt, p);
+          const double w = std::cos(th) * std::sin(th) * (kPi / 2 / nt) * (2 * kPi / np) / kPi;
+          for (int c = 0; c < 3; ++c) a[c] += b[c] * w;
+        }
+      for (int c = 0; c < 3; ++c) EXPECT_LE(a[c], 1.0) << kind << " sigma " << sigma;
+      if (std::string(kind) == "lambert") {
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], 0.8, 1e-4) << "sigma " << sigma;  // the rule's error
+      } else if (sigma <= 70) {
+        const double want = 0.30 * 0.8 + 0.5 * 0.8 * std::cos(sr);
+        EXPECT_NEAR(a[0], want, 0.02 * want) << "sigma " << sigma;
+      }
+    }
+  }
+}
+
 TEST(BrdfTable, BadFilesAreDataErrors) {
   EXPECT_THROW(parse_brdf_table("hello\n", "a"), DataError);
   EXPECT_THROW(parse_brdf_table("probe-brdf/1\nsigma_deg 0 90\ntheta_deg 0 180\nphi_deg 0\n1 1 1\n", "a"), DataError);

@@ -70,7 +70,8 @@ std::string dump_brdf_table(const BrdfTable& t, const std::string& comment);
 // Lambert). "paint": a metallic-paint-like lobe, B = base + ks · exp(−ϑ² / (2 w²)) / (2 w²) with
 // w = roughness (radians) and ks = 0.5 · albedo (about ks of the light goes into the lobe for
 // small w), base = (0.30, 0.03, 0.03) · albedo (a red coat), on a ϑ grid that halves its step
-// towards the mirror direction. Throws UsageError for another kind.
+// towards the mirror direction, at most w/4 out to 5w (the lobe keeps its energy when
+// interpolated). Throws UsageError for another kind.
 BrdfTable make_brdf_table(const std::string& kind, double albedo, double roughness);
 
 }  // namespace probe
