@@ -3,6 +3,7 @@
 // (man/probe-sunpos.pod).
 #include "tool.h"
 
+#include "probe/atmosphere.h"
 #include "probe/error.h"
 #include "probe/instant.h"
 #include "probe/place.h"
@@ -70,12 +71,6 @@ double number(const std::string& what, const std::string& text) {
 
 bool lone_hemisphere(const std::string& t) {
   return t.size() == 1 && std::string("NSEWnsew").find(t[0]) != std::string::npos;
-}
-
-// Pressure of the ICAO standard atmosphere (ISO 2533) at an elevation, for refraction when the
-// line gives none.
-double standard_pressure_hpa(double elevation_m) {
-  return 1013.25 * std::pow(1.0 - 2.25577e-5 * std::min(elevation_m, 11000.0), 5.25588);
 }
 
 double round_to(double v, int decimals) {

@@ -84,10 +84,10 @@ cli_test(sunpos.dst-latest RC 0 CMD "echo '2024-11-03T01:30 40.71 -74.01' | ${P}
 cli_test(sunpos.json-fields RC 0 CMD "echo '2024-06-01T12:00 Bryansk, Russia' | ${P} --place-names --json"
   STDOUT "^{\"utc\":\"[^\"]+\",\"input_time\":\"2024-06-01T12:00\",\"utc_offset_s\":10800\\.0,\"time_zone\":\"Europe/Moscow\",\"zone_abbreviation\":\"MSK\",\"latitude_deg\":[-0-9.]+,\"longitude_deg\":[-0-9.]+,\"elevation_m\":0\\.0,\"pressure_hpa\":1013\\.25,\"temperature_c\":15\\.0,\"place\":{\"name\":\"Bryansk\",\"country_code\":\"RU\",\"country\":\"Russia\",\"admin1\":\"10\",\"time_zone\":\"Europe/Moscow\",\"population\":[0-9]+,\"geonames_id\":571476,\"label\":\"Bryansk, RU, 10\"},\"zenith_deg\":[-0-9.]+,\"azimuth_deg\":[-0-9.]+,\"elevation_deg\":[-0-9.]+,\"true_zenith_deg\":[-0-9.]+,\"true_azimuth_deg\":[-0-9.]+,\"true_elevation_deg\":[-0-9.]+,\"refraction_deg\":[-0-9.]+,\"declination_deg\":[-0-9.]+,\"hour_angle_deg\":[-0-9.]+,\"equation_of_time_min\":[-0-9.]+,\"earth_sun_distance_au\":[-0-9.]+,\"angular_radius_deg\":[-0-9.]+,\"julian_day_ut1\":[-0-9.]+,\"delta_t_s\":[-0-9.]+,\"dut1_s\":0\\.0,\"sunrise_utc\":\"[^\"]+\",\"transit_utc\":\"[^\"]+\",\"sunset_utc\":\"[^\"]+\",\"transit_elevation_deg\":[-0-9.]+}\n$")
 
-# The standard atmosphere's pressure at the elevation when the line gives none: ISO 2533 tables
-# give 794.95 hPa at 2000 m.
+# The standard atmosphere's pressure at the elevation when the line gives none: ISO 2533's
+# table gives 795.01 hPa at 2000 m geometric altitude (794.95 at 2000 m geopotential).
 cli_test(sunpos.isa-pressure RC 0 CMD "echo '2024-06-01T09:00Z 53.27 34.32 2000' | ${P} --json"
-  STDOUT "\"elevation_m\":2000\\.0,\"pressure_hpa\":794\\.95,")
+  STDOUT "\"elevation_m\":2000\\.0,\"pressure_hpa\":795\\.01,")
 # Sunrise, transit and sunset are those of the local day, in order, though west of Greenwich the
 # evening's sunset is in the next UT day (SPA A.2 alone would give the previous evening's) and
 # east of it the morning's sunrise in the previous one.

@@ -128,4 +128,15 @@ TEST(Instant, RejectsInvalidFields) {
   }
 }
 
+// Day of the year of the UTC date (1 = 1 January), leap years included.
+TEST(Instant, DayOfYear) {
+  probe::UtcInstant t;
+  t.year = 2005, t.month = 10, t.day = 5, t.hour = 23;
+  EXPECT_EQ(probe::day_of_year(t), 278);  // 31+28+31+30+31+30+31+31+30 + 5
+  t.year = 2024, t.month = 12, t.day = 31;
+  EXPECT_EQ(probe::day_of_year(t), 366);
+  t.month = 1, t.day = 1, t.hour = 0;
+  EXPECT_EQ(probe::day_of_year(t), 1);
+}
+
 }  // namespace

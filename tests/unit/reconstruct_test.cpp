@@ -116,16 +116,6 @@ TEST(Reconstruct, ModelZenithLuminanceMatchesTheRp21Table) {
   EXPECT_EQ(daylight_condition(ies_sky_spec(IesSky::kPartlyCloudy)), IesSky::kPartlyCloudy);
 }
 
-TEST(Reconstruct, DayOfYear) {
-  UtcInstant t;
-  t.year = 2005, t.month = 10, t.day = 5, t.hour = 23;
-  EXPECT_EQ(day_of_year(t), 278);  // 31+28+31+30+31+30+31+31+30 + 5
-  t.year = 2024, t.month = 12, t.day = 31;
-  EXPECT_EQ(day_of_year(t), 366);
-  t.month = 1, t.day = 1, t.hour = 0;
-  EXPECT_EQ(day_of_year(t), 1);
-}
-
 // The time of day from the sun's elevation (issue 8: within 2 minutes): the instants found for
 // the elevation at known times are those times, the right one chosen by azimuth or by morning.
 TEST(Reconstruct, TimeOfDayFromTheSunsElevation) {
