@@ -55,6 +55,29 @@ bool pixel_on_sphere(const RenderSettings& s, int x, int y) {
   return true;
 }
 
+// Mean and standard error of the green channel over the pixels wholly on the (first) sphere;
+// the standard error includes the image's own spread across the sphere: conservative.
+struct SphereMean {
+  double mean = 0, se = 0;
+  int n = 0;
+};
+SphereMean sphere_mean(const Image& img, const RenderSettings& s) {
+  double sum = 0, sum2 = 0;
+  SphereMean m;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x)
+      if (pixel_on_sphere(s, x, y)) {
+        const double v = img.at(1, x, y);
+        sum += v;
+        sum2 += v * v;
+        ++m.n;
+      }
+  if (m.n == 0) return m;
+  m.mean = sum / m.n;
+  m.se = std::sqrt(std::max(0.0, sum2 / m.n - m.mean * m.mean) / m.n);
+  return m;
+}
+
 RenderSettings small(int w) {
   RenderSettings s;
   s.width = s.height = w;
@@ -298,41 +321,31 @@ TEST(Render, MirrorSphereReflectsTheMap) {
   EXPECT_GT(checked, 500);
 }
 
-// GGX: map sampling + BSDF sampling (MIS) and BSDF sampling alone are two unbiased estimators of
-// the same image; they agree only when the BSDF's sampling density is the one its pdf reports.
-TEST(Render, GgxEstimatorsAgree) {
+// GGX conductor and rough dielectric: map sampling + BSDF sampling (MIS) and BSDF sampling alone
+// are two unbiased estimators of the same image; they agree only when the BSDF's sampling
+// density (reflection, and refraction for the dielectric) is the one its pdf reports.
+TEST(Render, MicrofacetEstimatorsAgree) {
   const Layout layout(LayoutKind::kLatLong, 32, 16);
   Image env = uniform_map(layout, 1.0f);
   for (int i = 0; i < 32; ++i) env.at(0, i, 4) = env.at(1, i, 4) = env.at(2, i, 4) = 20.0f;  // a bright band
-  for (double rough : {0.15, 0.5}) {
-    double mean[2];
-    double se[2];
-    for (int m = 0; m < 2; ++m) {
-      RenderSettings s = small(32);
-      s.spp = 64;
-      s.ground = false;
-      s.material = MaterialKind::kGgx;
-      s.roughness = rough;
-      s.albedo = 0.9;
-      s.sampling = m == 0 ? SamplingMode::kMis : SamplingMode::kBsdf;
-      const Image img = Scene(env, layout, kW, {}, s).render();
-      double sum = 0, sum2 = 0;
-      int n = 0;
-      for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 32; ++x)
-          if (pixel_on_sphere(s, x, y)) {
-            const double v = img.at(1, x, y);
-            sum += v;
-            sum2 += v * v;
-            ++n;
-          }
-      mean[m] = sum / n;
-      se[m] = std::sqrt((sum2 / n - mean[m] * mean[m]) / n);  // includes the image's own spread: conservative
+  for (MaterialKind kind : {MaterialKind::kGgx, MaterialKind::kDielectric})
+    for (double rough : {0.15, 0.5}) {
+      SphereMean m[2];
+      for (int k = 0; k < 2; ++k) {
+        RenderSettings s = small(32);
+        s.spp = 64;
+        s.ground = false;
+        s.material = kind;
+        s.roughness = rough;
+        s.albedo = 0.9;
+        s.max_depth = 16;  // paths through the dielectric
+        s.sampling = k == 0 ? SamplingMode::kMis : SamplingMode::kBsdf;
+        m[k] = sphere_mean(Scene(env, layout, kW, {}, s).render(), s);
+      }
+      // 4 combined standard errors.
+      EXPECT_NEAR(m[0].mean, m[1].mean, 4 * std::hypot(m[0].se, m[1].se)) << "roughness " << rough;
+      EXPECT_GT(m[0].mean, 0.5);  // F0 = 0.9 (conductor), clear glass: most of a map of ~1 comes through
     }
-    // 4 combined standard errors.
-    EXPECT_NEAR(mean[0], mean[1], 4 * std::hypot(se[0], se[1])) << "roughness " << rough;
-    EXPECT_GT(mean[0], 0.5);  // F0 = 0.9 in a map of mostly 1: most of it reflected
-  }
 }
 
 // A disk sun's penumbra on the ground: the rendered direct light against the visible fraction
@@ -500,19 +513,9 @@ TEST(Render, FurnaceClearDielectricSphereIsInvisible) {
       s.roughness = rough;
       s.max_depth = 64;  // paths trapped by total internal reflection end well before this
       s.sampling = mode;
-      const Image img = Scene(env, layout, kW, {}, s).render();
-      double sum = 0, sum2 = 0;
-      int n = 0;
-      for (int y = 0; y < s.height; ++y)
-        for (int x = 0; x < s.width; ++x)
-          if (pixel_on_sphere(s, x, y)) {
-            const double v = img.at(1, x, y);
-            sum += v;
-            sum2 += v * v;
-            ++n;
-          }
-      ASSERT_GT(n, 200);
-      const double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+      const SphereMean sm = sphere_mean(Scene(env, layout, kW, {}, s).render(), s);
+      ASSERT_GT(sm.n, 200);
+      const double mean = sm.mean, se = sm.se;
       // Nearly smooth (α = 0.002): L within 5 standard errors of the mean and 0.05 % (measured
       // 0.01 %). Rough: a single-scattering microfacet model loses the light that would scatter
       // again among the microfacets (Heitz et al. 2016), most of it inside the sphere where
@@ -522,41 +525,6 @@ TEST(Render, FurnaceClearDielectricSphereIsInvisible) {
       if (rough < 0.01) EXPECT_NEAR(mean, 2.0, 5 * se + 1e-3) << "roughness " << rough;
       else EXPECT_GT(mean, 1.2) << "roughness " << rough;  // and the sphere is not black
     }
-}
-
-// A rough dielectric sphere in a map with a bright band: map + BSDF sampling (MIS) and BSDF
-// sampling alone agree only when the BSDF's sampling density (reflection and refraction) is the
-// one its pdf reports.
-TEST(Render, DielectricEstimatorsAgree) {
-  const Layout layout(LayoutKind::kLatLong, 32, 16);
-  Image env = uniform_map(layout, 1.0f);
-  for (int i = 0; i < 32; ++i) env.at(0, i, 4) = env.at(1, i, 4) = env.at(2, i, 4) = 20.0f;
-  for (double rough : {0.15, 0.5}) {
-    double mean[2], se[2];
-    for (int m = 0; m < 2; ++m) {
-      RenderSettings s = small(32);
-      s.spp = 64;
-      s.ground = false;
-      s.material = MaterialKind::kDielectric;
-      s.roughness = rough;
-      s.max_depth = 16;
-      s.sampling = m == 0 ? SamplingMode::kMis : SamplingMode::kBsdf;
-      const Image img = Scene(env, layout, kW, {}, s).render();
-      double sum = 0, sum2 = 0;
-      int n = 0;
-      for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 32; ++x)
-          if (pixel_on_sphere(s, x, y)) {
-            const double v = img.at(1, x, y);
-            sum += v;
-            sum2 += v * v;
-            ++n;
-          }
-      mean[m] = sum / n;
-      se[m] = std::sqrt((sum2 / n - mean[m] * mean[m]) / n);  // includes the image's own spread
-    }
-    EXPECT_NEAR(mean[0], mean[1], 4 * std::hypot(se[0], se[1])) << "roughness " << rough;  // 4 combined se
-  }
 }
 
 // The noise claim with good map sampling: a sun left in the map renders about as
