@@ -2,6 +2,7 @@
 
 #include "probe/error.h"
 #include "exr_core_reader.h"
+#include "exr_core_writer.h"
 
 #include <Iex.h>
 #include <ImfChannelList.h>
@@ -302,6 +303,9 @@ std::vector<std::string> write_exr(const std::string& path, const Image& img,
     half = false;
     notes.push_back("values exceed the half-float range (65504): wrote float instead of half");
   }
+  // Why: ZIP / ZIPS (the default) compress ~10x faster through the core API and libdeflate on
+  // all threads; write_exr_core gives false when it does not apply or PROBE_EXR_CORE=0.
+  if (write_exr_core(path, img, half, opt.compression)) return notes;
   Imf::Header h(img.width(), img.height());
   h.compression() = compression;
   add_attributes(img.meta, &h);

@@ -1,0 +1,462 @@
+#include "exr_core_writer.h"
+
+#include "probe/error.h"
+
+#include <ImfThreading.h>
+#include <Imath/half.h>
+#include <libdeflate.h>
+#include <openexr.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <condition_variable>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+namespace probe {
+namespace {
+
+// Why 4: measured on 2k-16k synthetic probes (bench/run-write.sh): level 4 is ~1.6x faster
+// than 6 for files ~1% larger; OpenEXR's own writer (zlib) is larger still at its default.
+constexpr int kDefaultDeflateLevel = 4;
+
+// The core library reports errors through a callback (by default it prints to stderr, which
+// libprobe never does); keep the last message for the IoError.
+thread_local std::string t_core_error;
+
+void record_core_error(exr_const_context_t, exr_result_t code, const char* msg) {
+  t_core_error = std::string(exr_get_error_code_as_string(code)) + ": " + (msg ? msg : "");
+}
+
+std::string core_message(exr_result_t rv) {
+  return t_core_error.empty() ? exr_get_default_error_message(rv) : t_core_error;
+}
+
+bool core_disabled_by_env() {
+  const char* v = std::getenv("PROBE_EXR_CORE");
+  return v != nullptr && std::strcmp(v, "0") == 0;
+}
+
+// The channels in the file's order: EXR sorts channel names, so B, G, R (planes 2, 1, 0).
+constexpr int kFilePlanes[3] = {2, 1, 0};
+constexpr const char* kFileNames[3] = {"B", "G", "R"};
+
+// Why: ZIP's predictor (OpenEXR ImfZip.cpp, OpenEXRCore internal_zip.c) replaces each byte but
+// the first by t[i] − t[i−1] + 128 (mod 256). Done in place from the end, so each step still
+// reads the unmodified predecessor.
+void zip_predict(std::uint8_t* p, std::size_t n) {
+  std::size_t i = n;
+#ifdef __SSE2__
+  const __m128i bias = _mm_set1_epi8(static_cast<char>(-128));
+  while (i >= 17) {  // bytes [i − 16, i) from [i − 17, i − 1): all of them still original
+    i -= 16;
+    const __m128i cur = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i));
+    const __m128i prev = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i - 1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p + i),
+                     _mm_add_epi8(_mm_sub_epi8(cur, prev), bias));
+  }
+#endif
+  for (; i > 1; --i) p[i - 1] = static_cast<std::uint8_t>(p[i - 1] - p[i - 2] + 128);
+}
+
+// The encoder's state on one thread: a compressor and the chunk being prepared.
+struct Encoder {
+  libdeflate_compressor* deflater = nullptr;
+  std::vector<std::uint8_t> split;  // the chunk's bytes, split into halves, then predicted
+  explicit Encoder(int level) : deflater(libdeflate_alloc_compressor(level)) {}
+  ~Encoder() {
+    if (deflater) libdeflate_free_compressor(deflater);
+  }
+  Encoder(const Encoder&) = delete;
+  Encoder& operator=(const Encoder&) = delete;
+};
+
+// One compressed chunk waiting for its turn to be written.
+struct Slot {
+  std::vector<std::uint8_t> bytes;
+  std::size_t size = 0;
+  bool ready = false;
+};
+
+class ChunkWriter {
+ public:
+  ChunkWriter(const std::string& path, const Image& img, bool half, int lines_per_chunk)
+      : path_(path), img_(img), half_(half), lines_(lines_per_chunk),
+        width_(static_cast<std::size_t>(img.width())),
+        sample_bytes_(half ? 2 : 4),
+        line_bytes_(3 * width_ * sample_bytes_),
+        chunks_((img.height() + lines_per_chunk - 1) / lines_per_chunk) {}
+
+  // Compresses and writes every chunk; throws IoError, its message from why(result) when a
+  // write fails.
+  void run(exr_context_t ctx, int part, int level, int threads,
+           std::function<std::string(exr_result_t)> why);
+
+ private:
+  int chunk_lines(int c) const { return std::min(lines_, img_.height() - c * lines_); }
+  // The uncompressed size of chunk c: lines × (B, G, R) × width samples.
+  std::size_t chunk_bytes(int c) const { return line_bytes_ * static_cast<std::size_t>(chunk_lines(c)); }
+  void encode(Encoder& enc, int c, Slot& slot) const;
+  void pack_split(int c, std::uint8_t* out) const;
+  void pack_raw(int c, std::uint8_t* out) const;
+  void work(Encoder& enc);
+
+  const std::string& path_;
+  const Image& img_;
+  bool half_;
+  int lines_;
+  std::size_t width_;
+  std::size_t sample_bytes_;
+  std::size_t line_bytes_;
+  int chunks_;
+
+  exr_context_t ctx_ = nullptr;
+  int part_ = 0;
+  std::function<std::string(exr_result_t)> why_;
+  std::vector<Slot> slots_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int next_claim_ = 0;
+  int next_write_ = 0;
+  bool writing_ = false;
+  bool failed_ = false;
+  std::exception_ptr failure_;
+};
+
+// Chunk c's samples, file order (per line B, G, R), already split the way ZIP wants: a sample's
+// even-indexed bytes (little-endian) go to the first half, its odd-indexed ones to the second.
+// Why fused: one pass over the chunk instead of pack, then split. A half's bytes are (lo, hi),
+// so the k-th sample gives byte k of each half; a float's are (b0, b1, b2, b3), so the k-th
+// gives bytes 2k, 2k + 1 of each: (b0, b2) and (b1, b3).
+void ChunkWriter::pack_split(int c, std::uint8_t* out) const {
+  const int lines = chunk_lines(c);
+  const std::size_t n = chunk_bytes(c);
+  std::uint8_t* lo = out;
+  std::uint8_t* hi = out + n / 2;  // n is even: every sample has 2 or 4 bytes
+  std::size_t k = 0;                // bytes written to each half so far
+  for (int l = 0; l < lines; ++l) {
+    const std::size_t row = static_cast<std::size_t>(c * lines_ + l);
+    for (int p : kFilePlanes) {
+      const float* src = img_.plane(p) + row * width_;
+      if (half_) {
+        std::size_t x = 0;
+        // Why imath_float_to_half: it is what Imath::half(float) compiles to here (no F16C),
+        // so both writers round identically (nearest even), NaN payloads included.
+        for (; x < width_; ++x) {
+          const std::uint16_t h = imath_float_to_half(src[x]);
+          lo[k + x] = static_cast<std::uint8_t>(h);
+          hi[k + x] = static_cast<std::uint8_t>(h >> 8);
+        }
+        k += width_;
+      } else {
+        std::size_t x = 0;
+#ifdef __SSE2__
+        const __m128i low_bytes = _mm_set1_epi16(0x00ff);
+        for (; x + 8 <= width_; x += 8) {
+          const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + x));
+          const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + x + 4));
+          // 16-bit lanes (b0 | b1 << 8), (b2 | b3 << 8): low bytes are b0, b2; high are b1, b3.
+          const __m128i even = _mm_packus_epi16(_mm_and_si128(a, low_bytes), _mm_and_si128(b, low_bytes));
+          const __m128i odd = _mm_packus_epi16(_mm_srli_epi16(a, 8), _mm_srli_epi16(b, 8));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(lo + k + 2 * x), even);
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(hi + k + 2 * x), odd);
+        }
+#endif
+        for (; x < width_; ++x) {
+          std::uint32_t v;
+          std::memcpy(&v, src + x, sizeof v);
+          lo[k + 2 * x] = static_cast<std::uint8_t>(v);
+          lo[k + 2 * x + 1] = static_cast<std::uint8_t>(v >> 16);
+          hi[k + 2 * x] = static_cast<std::uint8_t>(v >> 8);
+          hi[k + 2 * x + 1] = static_cast<std::uint8_t>(v >> 24);
+        }
+        k += 2 * width_;
+      }
+    }
+  }
+}
+
+// Chunk c's samples as stored without compression: little-endian, per line B, G, R.
+void ChunkWriter::pack_raw(int c, std::uint8_t* out) const {
+  const int lines = chunk_lines(c);
+  for (int l = 0; l < lines; ++l) {
+    const std::size_t row = static_cast<std::size_t>(c * lines_ + l);
+    for (int p : kFilePlanes) {
+      const float* src = img_.plane(p) + row * width_;
+      if (half_) {
+        for (std::size_t x = 0; x < width_; ++x) {
+          const std::uint16_t h = imath_float_to_half(src[x]);
+          out[2 * x] = static_cast<std::uint8_t>(h);
+          out[2 * x + 1] = static_cast<std::uint8_t>(h >> 8);
+        }
+      } else {
+        std::memcpy(out, src, width_ * sizeof(float));
+      }
+      out += width_ * sample_bytes_;
+    }
+  }
+}
+
+void ChunkWriter::encode(Encoder& enc, int c, Slot& slot) const {
+  const std::size_t n = chunk_bytes(c);
+  if (enc.split.size() < n) enc.split.resize(n);
+  if (slot.bytes.size() < n) slot.bytes.resize(n);
+  pack_split(c, enc.split.data());
+  zip_predict(enc.split.data(), n);
+  // Why n − 1 bytes of room: OpenEXR keeps a chunk compressed only when that makes it smaller
+  // (ImfOutputFile, OpenEXRCore's encoder), and readers take packed size == unpacked size to
+  // mean raw samples. libdeflate returns 0 when the output does not fit.
+  const std::size_t packed =
+      n > 1 ? libdeflate_zlib_compress(enc.deflater, enc.split.data(), n, slot.bytes.data(), n - 1) : 0;
+  if (packed > 0) {
+    slot.size = packed;
+  } else {
+    pack_raw(c, slot.bytes.data());
+    slot.size = n;
+  }
+}
+
+// One thread's loop: write the chunks that are next in file order when nobody else is writing,
+// otherwise claim and compress the next chunk if the window has room, otherwise wait. The
+// window (slots_.size() chunks beyond the last written one) bounds memory.
+void ChunkWriter::work(Encoder& enc) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const int window = static_cast<int>(slots_.size());
+  while (!failed_ && next_write_ < chunks_) {
+    if (!writing_ && slots_[next_write_ % window].ready) {
+      writing_ = true;
+      int end = next_write_;
+      while (end < chunks_ && end < next_write_ + window && slots_[end % window].ready) ++end;
+      const int begin = next_write_;
+      lock.unlock();
+      std::string error;
+      for (int c = begin; c < end && error.empty(); ++c) {
+        const Slot& s = slots_[c % window];
+        t_core_error.clear();
+        const exr_result_t rv = exr_write_scanline_chunk(ctx_, part_, c * lines_, s.bytes.data(), s.size);
+        if (rv != EXR_ERR_SUCCESS)
+          error = "writing EXR rows " + std::to_string(c * lines_) + "-" +
+                  std::to_string(c * lines_ + chunk_lines(c) - 1) + ": " + why_(rv);
+      }
+      lock.lock();
+      for (int c = begin; c < end; ++c) slots_[c % window].ready = false;
+      next_write_ = end;
+      writing_ = false;
+      if (!error.empty() && !failed_) {
+        failed_ = true;
+        failure_ = std::make_exception_ptr(IoError(kExitIo, path_, error));
+      }
+      changed_.notify_all();
+      continue;
+    }
+    if (next_claim_ < chunks_ && next_claim_ < next_write_ + window) {
+      const int c = next_claim_++;
+      Slot& slot = slots_[c % window];
+      lock.unlock();
+      std::exception_ptr error;
+      try {  // an exception must not escape a helper thread (std::terminate)
+        encode(enc, c, slot);
+      } catch (const std::bad_alloc&) {
+        error = std::make_exception_ptr(
+            IoError(kExitIo, path_, "out of memory compressing EXR rows " + std::to_string(c * lines_)));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      if (error && !failed_) {
+        failed_ = true;
+        failure_ = error;
+      }
+      slot.ready = !error;
+      changed_.notify_all();
+      continue;
+    }
+    changed_.wait(lock);
+  }
+}
+
+void ChunkWriter::run(exr_context_t ctx, int part, int level, int threads,
+                      std::function<std::string(exr_result_t)> why) {
+  ctx_ = ctx;
+  part_ = part;
+  why_ = std::move(why);
+  threads = std::max(1, std::min(threads, chunks_));
+  // Why this window: two chunks in flight per thread keep every thread busy while one writes;
+  // at 16k float that is ~3 MB a chunk, so ~20 MB in all.
+  slots_.resize(static_cast<std::size_t>(2 * threads + 2));
+  std::vector<std::unique_ptr<Encoder>> encoders;
+  for (int t = 0; t < threads; ++t) {
+    encoders.push_back(std::make_unique<Encoder>(level));
+    if (!encoders.back()->deflater)
+      throw IoError(kExitIo, path_, "cannot allocate a libdeflate compressor");
+  }
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t) {
+    try {
+      helpers.emplace_back([this, &encoders, t] { work(*encoders[t]); });
+    } catch (const std::system_error&) {
+      break;  // no thread to spare: the threads we have do all the chunks
+    }
+  }
+  work(*encoders[0]);
+  for (auto& h : helpers) h.join();
+  if (failure_) std::rethrow_exception(failure_);
+}
+
+// The file the core library writes through (its write_fn), opened and closed by us. Why not the
+// library's own file handling: with EXR_WRITE_FILE_DIRECTLY it unlinks the path when a write
+// fails, which must never happen to a path we were given (it could be a device, or a file the
+// caller means to keep), and it does not tell us errno.
+struct FileSink {
+  int fd = -1;
+  int error = 0;  // errno of the first failed write
+  ~FileSink() {
+    if (fd >= 0) ::close(fd);
+  }
+
+  // pwrite semantics, as the core library expects; only one thread writes at a time here.
+  static std::int64_t write(exr_const_context_t, void* user, const void* buffer, std::uint64_t size,
+                            std::uint64_t offset, exr_stream_error_func_ptr_t) {
+    auto* self = static_cast<FileSink*>(user);
+    const auto* p = static_cast<const char*>(buffer);
+    std::uint64_t done = 0;
+    while (done < size) {
+      const ssize_t n = ::pwrite(self->fd, p + done, size - done, static_cast<off_t>(offset + done));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        if (!self->error) self->error = n < 0 ? errno : EIO;
+        return -1;
+      }
+      done += static_cast<std::uint64_t>(n);
+    }
+    return static_cast<std::int64_t>(size);
+  }
+};
+
+// Owns the core write context; exr_finish on every path so its memory is freed.
+struct WriteContext {
+  exr_context_t ctx = nullptr;
+  ~WriteContext() {
+    if (ctx) exr_finish(&ctx);
+  }
+};
+
+// The attributes write_exr's C++ path (exr_io.cpp add_attributes) sets from meta, with the same
+// names and types, so both writers describe an image identically.
+void set_attributes(exr_context_t ctx, int part, const ImageMeta& meta, const std::string& path) {
+  auto check = [&](exr_result_t rv, const char* what) {
+    if (rv != EXR_ERR_SUCCESS)
+      throw IoError(kExitIo, path, std::string("setting EXR attribute ") + what + ": " + core_message(rv));
+  };
+  if (meta.layout) {
+    check(exr_attr_set_string(ctx, part, "probe:layout", meta.layout->c_str()), "probe:layout");
+    if (*meta.layout == "latlong") check(exr_attr_set_envmap(ctx, part, "envmap", EXR_ENVMAP_LATLONG), "envmap");
+    if (*meta.layout == "cube-strip") check(exr_attr_set_envmap(ctx, part, "envmap", EXR_ENVMAP_CUBE), "envmap");
+  }
+  if (meta.orientation_deg)
+    check(exr_attr_set_float(ctx, part, "probe:orientation", static_cast<float>(*meta.orientation_deg)),
+          "probe:orientation");
+  if (meta.nits_per_unit)
+    check(exr_attr_set_float(ctx, part, "probe:nitsPerUnit", static_cast<float>(*meta.nits_per_unit)),
+          "probe:nitsPerUnit");
+  if (meta.colorspace)
+    check(exr_attr_set_string(ctx, part, "probe:colorspace", meta.colorspace->c_str()), "probe:colorspace");
+  if (!meta.lights_json.empty())
+    check(exr_attr_set_string(ctx, part, "probe:lights", meta.lights_json.c_str()), "probe:lights");
+  if (meta.chromaticities) {
+    const Chromaticities& c = *meta.chromaticities;
+    const exr_attr_chromaticities_t chroma = {
+        static_cast<float>(c.red[0]),   static_cast<float>(c.red[1]),
+        static_cast<float>(c.green[0]), static_cast<float>(c.green[1]),
+        static_cast<float>(c.blue[0]),  static_cast<float>(c.blue[1]),
+        static_cast<float>(c.white[0]), static_cast<float>(c.white[1])};
+    check(exr_attr_set_chromaticities(ctx, part, "chromaticities", &chroma), "chromaticities");
+  }
+  for (const auto& [name, value] : meta.extra) {
+    if (name == "capDate") {
+      check(exr_attr_set_string(ctx, part, "capDate", value.c_str()), "capDate");
+    } else if (name == "utcOffset" || name == "latitude" || name == "longitude" || name == "altitude") {
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      if (end != value.c_str())
+        check(exr_attr_set_float(ctx, part, name.c_str(), static_cast<float>(v)), name.c_str());
+    }
+  }
+}
+
+}  // namespace
+
+bool write_exr_core(const std::string& path, const Image& img, bool half,
+                    const std::string& compression, int deflate_level) {
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+  // Why: the packing writes the host's float bytes as EXR's little-endian samples.
+  return false;
+#endif
+  if (core_disabled_by_env()) return false;
+  if (compression != "zip" && compression != "zips") return false;
+  const exr_compression_t ctype = compression == "zip" ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS;
+  const int lines = compression == "zip" ? 16 : 1;
+  const int level = deflate_level > 0 ? std::min(deflate_level, 12) : kDefaultDeflateLevel;
+
+  FileSink sink;
+  sink.fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (sink.fd < 0)
+    throw IoError(kExitCantCreate, path, std::string("cannot create the EXR file: ") + std::strerror(errno));
+  t_core_error.clear();
+  exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+  init.error_handler_fn = &record_core_error;
+  init.user_data = &sink;
+  init.write_fn = &FileSink::write;
+  WriteContext out;
+  // The message of a failed write: errno's when the file said no, else the library's.
+  auto why = [&](exr_result_t r) { return sink.error ? std::string(std::strerror(sink.error)) : core_message(r); };
+  exr_result_t rv = exr_start_write(&out.ctx, path.c_str(), EXR_WRITE_FILE_DIRECTLY, &init);
+  if (rv != EXR_ERR_SUCCESS) {
+    out.ctx = nullptr;
+    throw IoError(kExitIo, path, "cannot start the EXR file: " + core_message(rv));
+  }
+  auto check = [&](exr_result_t r, const char* what) {
+    if (r != EXR_ERR_SUCCESS) throw IoError(kExitIo, path, std::string(what) + ": " + why(r));
+  };
+  int part = 0;
+  check(exr_add_part(out.ctx, nullptr, EXR_STORAGE_SCANLINE, &part), "adding the EXR part");
+  check(exr_initialize_required_attr_simple(out.ctx, part, img.width(), img.height(), ctype),
+        "setting the EXR header");
+  const exr_pixel_type_t type = half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
+  for (const char* name : kFileNames) {
+    // Why logarithmic: Imf::Channel's default pLinear = false is stored as 0, which the core
+    // API names EXR_PERCEPTUALLY_LOGARITHMIC.
+    const int r = exr_add_channel(out.ctx, part, name, type, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
+    check(static_cast<exr_result_t>(r), "adding an EXR channel");
+  }
+  set_attributes(out.ctx, part, img.meta, path);
+  check(exr_write_header(out.ctx), "writing the EXR header");
+
+  ChunkWriter writer(path, img, half, lines);
+  writer.run(out.ctx, part, level, std::max(1, Imf::globalThreadCount()), why);
+
+  t_core_error.clear();
+  rv = exr_finish(&out.ctx);  // writes the chunk offset table
+  out.ctx = nullptr;
+  check(rv, "finishing the EXR file");
+  const int fd = sink.fd;
+  sink.fd = -1;
+  if (::close(fd) != 0) throw IoError(kExitIo, path, std::string("closing the EXR file: ") + std::strerror(errno));
+  return true;
+}
+
+}  // namespace probe
