@@ -9,6 +9,7 @@
 #                35 deg elevation, map azimuth 60 (2048x1024); roo = rooitou_park_1k.hdr from
 #                $PROBES_DIR (default /work/shared/probes). Each through probe-sun-extract.
 #   SPPS         "16 64 256"    THREADS 2    NOISE_SCENES "sky"    MEMORY_WIDTH 16384 (0: skip)
+#   NOISE_REF_SPP  spp of the sun-in-map reference (default: the scene's reference spp)
 #   STEPS        "check refs time noise memory" (any subset, in this order)
 set -eu
 build=${1:-build}
@@ -151,18 +152,24 @@ if has noise; then
   for s in $noise_scenes; do
     n=4096
     for sc in $scenes; do [ "${sc%%:*}" = "$s" ] && n=${sc#*:}; done
+    n=${NOISE_REF_SPP:-$n}
     eval "map=\$map_$s"
     rin="$dir/ref_ours_${s}inmap_$n.exr" rcut="$dir/ref_ours_${s}_$n.exr"
     [ -f "$rin" ] || { log "reference $rin"; "$render" "$map" --spp "$n" --seed 1000 --threads "$threads" -q -o "$rin"; }
     [ -f "$rcut" ] || { log "reference $rcut"; "$render" "$dir/${s}_cut.exr" --lights "$dir/${s}_lights.json" --spp "$n" --seed 1000 --threads "$threads" -q -o "$rcut"; }
+    # mis-nosplit: --no-map-split (the map as one distribution), where the renderer has it.
+    nosplit=""
+    "$render" --help | grep -q -- --no-map-split && nosplit=mis-nosplit
     for sun in map light; do
-      for mode in mis bsdf; do
+      for mode in mis $nosplit bsdf; do
+        [ $sun = light ] && [ $mode = mis-nosplit ] && continue  # the cut map has no sun to split off
+        case $mode in mis-nosplit) opts="--sampling mis --no-map-split" ;; *) opts="--sampling $mode" ;; esac
         for spp in $spps; do
           o="$dir/noise_${s}_${sun}_${mode}_$spp.exr"
           if [ $sun = map ]; then
-            set -- $(timed "$render" "$map" --spp "$spp" --seed 1 --sampling $mode --threads "$threads" -q -o "$o"); ref=$rin
+            set -- $(timed "$render" "$map" --spp "$spp" --seed 1 $opts --threads "$threads" -q -o "$o"); ref=$rin
           else
-            set -- $(timed "$render" "$dir/${s}_cut.exr" --lights "$dir/${s}_lights.json" --spp "$spp" --seed 1 --sampling $mode --threads "$threads" -q -o "$o"); ref=$rcut
+            set -- $(timed "$render" "$dir/${s}_cut.exr" --lights "$dir/${s}_lights.json" --spp "$spp" --seed 1 $opts --threads "$threads" -q -o "$o"); ref=$rcut
           fi
           w=$1
           set -- $(rmse "$o" "$ref")
