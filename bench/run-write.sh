@@ -4,19 +4,21 @@
 # writer (PROBE_EXR_CORE=0), and `oiiotool IN.hdr -o OUT.exr` as the peer. Best wall time of 3 and
 # peak RSS, output sizes. Not a test: run by hand on a quiet machine,
 #   bench/run-write.sh [BUILD_DIR] [SIZES] [COMPRESSION]
-# Inputs go to $BENCH_DIR (default /tmp/probe-bench), shared with bench/run.sh.
+# Inputs go to $BENCH_DIR (default /tmp/probe-bench, shared with bench/run.sh), outputs and
+# timings to $BENCH_WRITE_DIR (default /tmp/probe-bench-write).
 set -eu
 build=${1:-build}
 sizes=${2:-"2048 8192 16384"}
 comp=${3:-zip}
-dir=${BENCH_DIR:-/tmp/probe-bench}
-mkdir -p "$dir"
+inputs=${BENCH_DIR:-/tmp/probe-bench}
+dir=${BENCH_WRITE_DIR:-/tmp/probe-bench-write}  # common.sh's best() keeps its timing file here
+mkdir -p "$inputs" "$dir"
 tool="$build/apps/probe-convert"
 . "$(dirname "$0")/common.sh"
 echo "# load: $(uptime | sed 's/.*load average: //')"
 printf 'size\tcompression\tcore_s\tcore_MB\tcore_bytes\tcpp_s\tcpp_MB\tcpp_bytes\toiiotool_s\toiiotool_MB\toiiotool_bytes\tcpp/core\toiio/core\n'
 for w in $sizes; do
-  f="$dir/sky_${w}_hdr.hdr"
+  f="$inputs/sky_${w}_hdr.hdr"
   [ -f "$f" ] || "$build/bench/make_probe" "$w" hdr "$f"
   cat "$f" > /dev/null  # warm cache
   out="$dir/write_${w}.exr"

@@ -73,6 +73,48 @@ void zip_predict(std::uint8_t* p, std::size_t n) {
   for (; i > 1; --i) p[i - 1] = static_cast<std::uint8_t>(p[i - 1] - p[i - 2] + 128);
 }
 
+#ifdef __SSE2__
+// Four floats to halves in 32-bit lanes, exactly as imath_float_to_half rounds them, for the
+// common case of four normal halves (|f| in [2^-14, 65520)); false when any lane is outside
+// (zero, subnormal, overflow, Inf, NaN), for the scalar code to handle.
+// Why it matches: for normal results imath_float_to_half computes
+// ((u − 0x38000000) + 0xfff + bit13) >> 13 on the magnitude bits u, i.e. round to nearest even
+// on the 13 bits dropped after rebiasing the exponent (127 − 15 = 112 = 0x38000000 >> 23).
+inline bool halves_4(__m128i v, __m128i* out) {
+  const __m128i magnitude = _mm_and_si128(v, _mm_set1_epi32(0x7fffffff));
+  // Signed compares are safe: magnitudes are below 2^31.
+  const __m128i normal = _mm_and_si128(_mm_cmpgt_epi32(magnitude, _mm_set1_epi32(0x387fffff)),
+                                       _mm_cmplt_epi32(magnitude, _mm_set1_epi32(0x477ff000)));
+  if (_mm_movemask_ps(_mm_castsi128_ps(normal)) != 0xf) return false;
+  const __m128i t = _mm_sub_epi32(magnitude, _mm_set1_epi32(0x38000000));
+  const __m128i odd = _mm_and_si128(_mm_srli_epi32(t, 13), _mm_set1_epi32(1));
+  const __m128i h = _mm_srli_epi32(_mm_add_epi32(_mm_add_epi32(t, _mm_set1_epi32(0xfff)), odd), 13);
+  const __m128i sign = _mm_and_si128(_mm_srli_epi32(v, 16), _mm_set1_epi32(0x8000));
+  *out = _mm_or_si128(h, sign);
+  return true;
+}
+
+// Sixteen floats to halves, their low bytes to lo[0, 16) and high bytes to hi[0, 16); false
+// (nothing written) when one of them is not a normal half.
+inline bool halves_split_16(const float* src, std::uint8_t* lo, std::uint8_t* hi) {
+  __m128i h[4];
+  for (int i = 0; i < 4; ++i)
+    if (!halves_4(_mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 4 * i)), &h[i])) return false;
+  // 32-bit lanes to 16-bit: sign-extend the low half so the signed saturating pack is exact.
+  auto narrow = [](__m128i a, __m128i b) {
+    return _mm_packs_epi32(_mm_srai_epi32(_mm_slli_epi32(a, 16), 16),
+                           _mm_srai_epi32(_mm_slli_epi32(b, 16), 16));
+  };
+  const __m128i h01 = narrow(h[0], h[1]), h23 = narrow(h[2], h[3]);
+  const __m128i low_bytes = _mm_set1_epi16(0x00ff);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(lo),
+                   _mm_packus_epi16(_mm_and_si128(h01, low_bytes), _mm_and_si128(h23, low_bytes)));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(hi),
+                   _mm_packus_epi16(_mm_srli_epi16(h01, 8), _mm_srli_epi16(h23, 8)));
+  return true;
+}
+#endif
+
 // The encoder's state on one thread: a compressor and the chunk being prepared.
 struct Encoder {
   libdeflate_compressor* deflater = nullptr;
@@ -153,14 +195,20 @@ void ChunkWriter::pack_split(int c, std::uint8_t* out) const {
     for (int p : kFilePlanes) {
       const float* src = img_.plane(p) + row * width_;
       if (half_) {
-        std::size_t x = 0;
         // Why imath_float_to_half: it is what Imath::half(float) compiles to here (no F16C),
         // so both writers round identically (nearest even), NaN payloads included.
-        for (; x < width_; ++x) {
+        auto one = [&](std::size_t x) {
           const std::uint16_t h = imath_float_to_half(src[x]);
           lo[k + x] = static_cast<std::uint8_t>(h);
           hi[k + x] = static_cast<std::uint8_t>(h >> 8);
-        }
+        };
+        std::size_t x = 0;
+#ifdef __SSE2__
+        for (; x + 16 <= width_; x += 16)
+          if (!halves_split_16(src + x, lo + k + x, hi + k + x))
+            for (std::size_t i = x; i < x + 16; ++i) one(i);
+#endif
+        for (; x < width_; ++x) one(x);
         k += width_;
       } else {
         std::size_t x = 0;

@@ -3,6 +3,7 @@
 #include "probe/error.h"
 #include "exr_core_reader.h"
 #include "exr_core_writer.h"
+#include "parallel.h"
 
 #include <Iex.h>
 #include <ImfChannelList.h>
@@ -25,10 +26,16 @@
 #include <Imath/half.h>
 
 #include <algorithm>
+#include <limits>
+#include <mutex>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 #include <thread>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace probe {
 namespace {
@@ -222,14 +229,36 @@ class ExrSource final : public RowSource {
   int strip_ = 64;
 };
 
-// Largest finite magnitude in the image, to decide whether half can hold it.
+// Largest finite magnitude in the image, to decide whether half can hold it. Why threads and
+// SSE2: this pass reads the whole image before any writing starts; at 16k it is 1.6 GB.
 float max_abs(const Image& img) {
+  std::mutex mutex;
   float m = 0.0f;
-  for (int c = 0; c < 3; ++c) {
-    const float* p = img.plane(c);
-    for (std::size_t i = 0; i < img.pixel_count(); ++i)
-      if (std::isfinite(p[i])) m = std::max(m, std::fabs(p[i]));
-  }
+  const std::size_t w = static_cast<std::size_t>(img.width());
+  for_each_strip(img.height(), std::max(1, Imf::globalThreadCount()), [&](int y0, int y1) {
+    float local = 0.0f;
+    for (int c = 0; c < 3; ++c) {
+      const float* p = img.plane(c) + static_cast<std::size_t>(y0) * w;
+      const std::size_t n = static_cast<std::size_t>(y1 - y0) * w;
+      std::size_t i = 0;
+#ifdef __SSE2__
+      const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+      const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+      __m128 v = _mm_setzero_ps();
+      for (; i + 4 <= n; i += 4) {
+        const __m128 a = _mm_and_ps(_mm_loadu_ps(p + i), magnitude);
+        v = _mm_max_ps(v, _mm_and_ps(a, _mm_cmplt_ps(a, inf)));  // NaN, Inf → 0
+      }
+      float lanes[4];
+      _mm_storeu_ps(lanes, v);
+      for (float l : lanes) local = std::max(local, l);
+#endif
+      for (; i < n; ++i)
+        if (std::isfinite(p[i])) local = std::max(local, std::fabs(p[i]));
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    m = std::max(m, local);
+  });
   return m;
 }
 

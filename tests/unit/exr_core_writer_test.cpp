@@ -194,6 +194,42 @@ TEST_F(ExrCoreWriterTest, HalfAndFloatDecodeByOpenExrToExactlyTheWrittenSamples)
       }
 }
 
+TEST_F(ExrCoreWriterTest, HalfConversionMatchesImathAcrossTheFloatRange) {
+  // Float bit patterns 4096 apart (so the 13 dropped bits are 0 or exactly a tie, 0x1000),
+  // plus as many with random low bits, plus every pattern within 64 of each boundary of the
+  // fast (SSE2, normal halves) path: subnormal/normal, overflow, Inf/NaN, underflow to zero.
+  std::vector<std::uint32_t> bits;
+  std::mt19937 rng(17);
+  for (std::uint64_t b = 0; b < (1ull << 32); b += 4096) {
+    bits.push_back(static_cast<std::uint32_t>(b));
+    bits.push_back(static_cast<std::uint32_t>(b + (rng() & 4095u)));
+  }
+  for (const std::uint32_t edge : {0x38800000u, 0x477ff000u, 0x7f800000u, 0x33000000u, 0x33000001u})
+    for (const std::uint32_t sign : {0u, 0x80000000u})
+      for (int d = -64; d < 64; ++d) bits.push_back((edge + static_cast<std::uint32_t>(d)) | sign);
+  const int w = 1024, h = static_cast<int>((bits.size() + 3 * w - 1) / (3 * w));
+  Image img(w, h);
+  for (std::size_t i = 0; i < bits.size(); ++i)
+    std::memcpy(img.plane(static_cast<int>(i / img.pixel_count())) + i % img.pixel_count(), &bits[i], 4);
+  ASSERT_TRUE(write_exr_core(path("sweep.exr"), img, true, "zip"));
+  const Decoded d = read_with_openexr(path("sweep.exr"));
+  for (int c = 0; c < 3; ++c) EXPECT_TRUE(d.planes[c] == expected_plane(img, c, true)) << c;
+}
+
+TEST_F(ExrCoreWriterTest, HalfRangeLimitIs65504) {
+  // 65504 is the largest half: it stays half; the next float up switches the file to float.
+  Image img = pattern(33, 18, 6);
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t i = 0; i < img.pixel_count(); ++i)
+      if (!std::isfinite(img.plane(c)[i]) || std::fabs(img.plane(c)[i]) > 65504.0f) img.plane(c)[i] = 0.5f;
+  img.at(2, 32, 17) = -65504.0f;
+  EXPECT_TRUE(write_exr(path("max.exr"), img, WriteOptions{}).empty());
+  EXPECT_EQ(read_with_openexr(path("max.exr")).type, Imf::HALF);
+  img.at(0, 31, 17) = std::nextafter(65504.0f, 1e9f);
+  EXPECT_EQ(write_exr(path("over.exr"), img, WriteOptions{}).size(), 1u);
+  EXPECT_EQ(read_with_openexr(path("over.exr")).type, Imf::FLOAT);
+}
+
 TEST_F(ExrCoreWriterTest, OneThreadGivesTheSameFile) {
   // The file's bytes may not depend on how chunks were shared out: chunks are written in order.
   const Image img = pattern(300, 200, 5);
