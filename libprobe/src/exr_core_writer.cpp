@@ -30,9 +30,12 @@
 namespace probe {
 namespace {
 
-// Why 4: measured on 2k-16k synthetic probes (bench/run-write.sh): level 4 is ~1.6x faster
-// than 6 for files ~1% larger; OpenEXR's own writer (zlib) is larger still at its default.
-constexpr int kDefaultDeflateLevel = 4;
+// Why 3: the fastest level whose files are clearly smaller than OpenEXR's own (zlib) ZIP
+// output. Measured on bench/make_probe skies, CPU seconds to write a 16384x8192 half probe and
+// size, against OpenEXR 3.1's C++ writer (9.6 s, 87.6 MB): level 1 3.3 s, 90.1 MB (+3 %);
+// 3 4.6 s, 83.9 MB (-4 %); 4 5.6 s, 82.3 MB (-6 %); 5 8.1 s, 81.9 MB; at 8k level 2 is only
+// 0.4 % smaller than OpenEXR's, and 6 is as slow as zlib.
+constexpr int kDefaultDeflateLevel = 3;
 
 // The core library reports errors through a callback (by default it prints to stderr, which
 // libprobe never does); keep the last message for the IoError.
