@@ -4,27 +4,20 @@
 // day and the orientation can be derived from the extracted sun.
 #include "tool.h"
 
-#include "probe/daylight.h"
+#include "probe/capture_context.h"
 #include "probe/error.h"
 #include "probe/exr_io.h"
-#include "probe/instant.h"
 #include "probe/lights.h"
 #include "probe/photometry.h"
-#include "probe/place.h"
-#include "probe/reconstruct.h"
-#include "probe/sky_fit.h"
-#include "probe/solar_position.h"
+#include "probe/sky_reconstruction.h"
 #include "probe/version.h"
 
 #include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 namespace {
 
@@ -33,7 +26,6 @@ using json = nlohmann::ordered_json;
 using cli::num;
 using cli::round6;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-constexpr double kMaxMedianResidual = 0.25;  // ln units: a median luminance error of 28 %
 
 struct Options {
   cli::CommonOptions common;
@@ -57,101 +49,15 @@ struct Options {
   int samples = 4000;
 };
 
-// "A,B" → two numbers; UsageError naming the option otherwise.
-std::pair<double, double> two_numbers(const std::string& text, const std::string& option) {
-  std::istringstream in(text);
-  double a = 0, b = 0;
-  char comma = 0;
-  if (!(in >> a >> comma >> b) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(a) || !std::isfinite(b))
-    throw UsageError(option + " wants two numbers separated by a comma, not \"" + text + "\"");
-  return {a, b};
-}
-
-// The sun of a lights document: the index of the brightest light of kind "sun", or -1.
-int find_sun(const LightsDocument& doc) {
-  int best = -1;
-  for (std::size_t n = 0; n < doc.lights.size(); ++n)
-    if (doc.lights[n].kind == "sun" && (best < 0 || doc.lights[n].illuminance_lux > doc.lights[best].illuminance_lux))
-      best = static_cast<int>(n);
-  return best;
-}
-
-// Where: --place, --lat/--lon, or the file's capture attributes (EXR latitude/longitude,
-// Radiance LATLONG).
-std::optional<Place> resolve_where(const Options& o, const ImageMeta& meta, std::string* how) {
-  if (o.place) {
-    *how = "--place";
-    return resolve_place(*o.place);
-  }
-  std::string text;
-  if (o.lat && o.lon) {
-    text = *o.lat + " " + *o.lon;
-    *how = "--lat/--lon";
-  } else if (meta.extra.count("latitude") && meta.extra.count("longitude")) {
-    text = meta.extra.at("latitude") + " " + meta.extra.at("longitude");
-    *how = "the file's latitude/longitude attributes";
-  } else if (meta.extra.count("LATLONG")) {
-    text = meta.extra.at("LATLONG");
-    *how = "the file's LATLONG";
-  } else {
-    return std::nullopt;
-  }
-  auto p = parse_coordinates(text);
-  if (!p) throw UsageError("\"" + text + "\" (" + *how + ") is not a latitude and a longitude");
-  return p;
-}
-
-bool is_clock_time(const std::string& t) {
-  return t.find('-') == std::string::npos && t.find('T') == std::string::npos && t.find(':') != std::string::npos;
-}
-
-UtcInstant parse_date(const std::string& text) {
-  UtcInstant d;
-  char dash1 = 0, dash2 = 0;
-  std::istringstream in(text);
-  if (!(in >> d.year >> dash1 >> d.month >> dash2 >> d.day) || dash1 != '-' || dash2 != '-' ||
-      !(in >> std::ws).eof())
-    throw UsageError("--date wants YYYY-MM-DD, not \"" + text + "\"");
-  check_instant(d, "--date");
-  return d;
-}
-
-UtcInstant parse_clock(const std::string& text, UtcInstant day) {
-  int h = 0, m = 0;
-  double s = 0;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  if (!(in >> h >> c1 >> m) || c1 != ':') throw UsageError("--time wants HH:MM[:SS] or ISO 8601, not \"" + text + "\"");
-  if (in >> c2) {
-    if (c2 != ':' || !(in >> s)) throw UsageError("--time wants HH:MM[:SS] or ISO 8601, not \"" + text + "\"");
-  }
-  if (!(in >> std::ws).eof()) throw UsageError("--time wants HH:MM[:SS] or ISO 8601, not \"" + text + "\"");
-  day.hour = h;
-  day.minute = m;
-  day.second = s;
-  check_instant(day, "--time");
-  return day;
-}
-
-UtcInstant add_hours(const UtcInstant& t, double hours) { return instant_from_julian_day(julian_day(t) + hours / 24.0); }
-
-json light_json(const Light& l) {
-  return {{"kind", l.kind},
-          {"azimuth_deg", round6(l.azimuth_deg)},
-          {"elevation_deg", round6(l.elevation_deg)},
-          {"illuminance_lux", round6(l.illuminance_lux)},
-          {"horizontal_illuminance_lux", round6(l.horizontal_illuminance_lux())}};
-}
-
 int run_reconstruct(Options& o) {
   cli::CommonOptions& c = o.common;
   cli::set_verbosity(c.quiet, c.verbose);
   set_io_threads(c.threads);
-  const bool fit = o.sky == "fit", fit_type = o.sky == "fit-type";
-  const ReplaceSky replace = parse_replace_sky(o.replace_sky);
-  SkyFitOptions fo;
-  fo.loss = parse_robust_loss(o.loss);
-  fo.loss_scale = o.loss_scale;
+  ReconstructOptions ro;
+  ro.sky = o.sky;
+  ro.replace = parse_replace_sky(o.replace_sky);
+  ro.fit.loss = parse_robust_loss(o.loss);
+  ro.fit.loss_scale = o.loss_scale;
   if (!(o.loss_scale > 0.0 && std::isfinite(o.loss_scale))) throw UsageError("--loss-scale must be positive");
   if (!(o.occluder_ratio > 0.0 && o.occluder_ratio < 1.0)) throw UsageError("--occluder-ratio must be within (0, 1)");
   if (o.scale_to != "model" && o.scale_to != "map") throw UsageError("--scale-to must be model or map");
@@ -159,8 +65,13 @@ int run_reconstruct(Options& o) {
   if (!o.output.empty() && o.output != "-" && same_file(o.input, o.output))
     throw UsageError("output is the input file; write the reconstructed probe elsewhere", o.output);
   if (o.output.empty() && o.lights_out.empty()) cli::note("neither -o nor --lights-out: reporting only");
-  std::optional<SkySpec> named;
-  if (!fit && !fit_type) named = o.sky == "ies-clear" ? ies_sky_spec(IesSky::kClear) : parse_sky_spec(o.sky);
+  named_sky(ro);  // an unknown --sky is reported before any file is read
+  ro.occluder_ratio = o.occluder_ratio;
+  ro.scale_to_model = o.scale_to == "model";
+  ro.samples = o.samples;
+  ro.sky_point = o.sky_point;
+  ro.sky_pixel = o.sky_pixel;
+  if (o.daylight) ro.daylight = *o.daylight == "clear" ? IesSky::kClear : IesSky::kPartlyCloudy;
   std::unique_ptr<AtomicOutput> image_out, lights_out;
   if (!o.output.empty()) image_out = std::make_unique<AtomicOutput>(o.output);
   if (!o.lights_out.empty()) lights_out = std::make_unique<AtomicOutput>(o.lights_out);
@@ -184,132 +95,29 @@ int run_reconstruct(Options& o) {
   else throw UsageError("no lights: give --lights LIGHTS.json (from probe-sun-extract)", o.input);
   const int sun_index = find_sun(doc);
   if (sun_index < 0) throw DataError(lights_path, "no light of kind \"sun\": nothing to reconstruct (probe-sun-extract found none)");
-  Light& sun_in = doc.lights[sun_index];
-  if (sun_in.elevation_deg <= 0.0) throw DataError(lights_path, "the extracted sun is below the horizon");
-  const double lights_k = doc.probe.nits_per_unit > 0.0 ? doc.probe.nits_per_unit : k;
-  std::vector<std::string> derived;
+  if (doc.lights[sun_index].elevation_deg <= 0.0) throw DataError(lights_path, "the extracted sun is below the horizon");
 
-  // Where.
-  std::string where_how;
-  const auto place = resolve_where(o, img.meta, &where_how);
-  if (!place) throw UsageError("where was the probe taken? give --place NAME or --lat DEG --lon DEG");
-  Site site;
-  site.latitude_deg = place->latitude_deg;
-  site.longitude_deg = place->longitude_deg;
-  if (o.elevation_m) site.elevation_m = *o.elevation_m;
-  if (o.tz) parse_time("2000-01-01T12:00", *o.tz);  // an unknown --tz is reported as such
-  const std::string zone = o.tz ? *o.tz : place->time_zone;
-
-  // Orientation: --orientation; else, when the time is known, derived from the sun (below); else a
-  // file's non-zero probe:orientation (0 is what tools write when nobody knew it), which then only
-  // picks the time of day.
-  std::optional<double> orientation = c.orientation_deg;
-  std::string orientation_how = orientation ? "--orientation" : "";
-  std::optional<double> file_orientation;
-  if (img.meta.orientation_deg && *img.meta.orientation_deg != 0.0) file_orientation = *img.meta.orientation_deg;
-
-  // When.
-  std::optional<ParsedTime> when;
-  std::string time_how;
-  std::optional<UtcInstant> date;
-  if (o.date) date = parse_date(*o.date);
-  if (o.time && !is_clock_time(*o.time)) {
-    if (o.date) throw UsageError("--time " + *o.time + " already has a date: drop --date");
-    when = parse_time(*o.time, zone);
-    time_how = "--time";
-  } else if (o.time) {
-    std::optional<CaptureTime> cap;
-    if (!date) {
-      cap = capture_time(img.meta, zone);
-      if (!cap) throw UsageError("--time " + *o.time + " needs --date YYYY-MM-DD (the file has no capture date)");
-    }
-    if (zone.empty())
-      throw UsageError("--time " + *o.time + " is a local time and " + place_label(*place) +
-                       " has no time zone: give --tz ZONE, or --time in ISO 8601 with Z or an offset");
-    UtcInstant wall = date ? *date : UtcInstant{};
-    if (!date) {  // the capture's local date
-      const UtcInstant local = add_hours(cap->time.utc, cap->time.utc_offset_s / 3600.0);
-      wall.year = local.year, wall.month = local.month, wall.day = local.day;
-    }
-    when = local_time_to_utc(parse_clock(*o.time, wall), zone, AmbiguousLocalTime::kError, "--time");
-    time_how = "--time";
-  } else if (!date) {
-    if (auto cap = capture_time(img.meta, zone)) {
-      when = cap->time;
-      time_how = "the file's " + cap->source;
-    }
-  }
-  if (!when && !date)
-    throw UsageError("when was the probe taken? give --date YYYY-MM-DD (the time of day follows from the sun), "
-                     "or --time");
-
-  const Vec3 sun_seen = sun_in.direction.normalized();
+  // Where, when and which way; the sun there and then.
+  CaptureOptions co;
+  co.where = {o.place, o.lat, o.lon};
+  co.elevation_m = o.elevation_m;
+  co.date = o.date;
+  co.time = o.time;
+  co.tz = o.tz;
+  if (o.morning) co.morning = true;
+  if (o.afternoon) co.morning = false;
+  co.orientation_deg = c.orientation_deg;
+  const Vec3 sun_seen = doc.lights[sun_index].direction.normalized();
   double map_az = 0, map_el = 0;
   azimuth_elevation_deg(sun_seen, &map_az, &map_el);
-  if (!when) {
-    // Derive the time of day from the extracted sun's elevation on that date.
-    std::string window;
-    const auto crossings = crossings_on_day(*date, zone, site, map_el, &window);
-    if (crossings.empty())
-      throw DataError(o.input, "the sun never reaches the extracted sun's elevation " + cli::fixed(map_el, 2) +
-                                   " degrees in " + place_label(*place) + " on " + *o.date +
-                                   ": wrong place, date or a tilted probe");
-    if (!orientation && file_orientation) {
-      orientation = file_orientation;
-      orientation_how = "the file's probe:orientation";
-    }
-    std::optional<double> expected;
-    if (orientation) expected = std::fmod(map_az + *orientation + 720.0, 360.0);
-    std::optional<bool> morning;
-    if (o.morning) morning = true;
-    if (o.afternoon) morning = false;
-    const int pick = choose_crossing(crossings, expected, morning);
-    if (pick < 0) {
-      std::string list;
-      for (const auto& x : crossings)
-        list += "\n  " + format_iso8601(x.utc) + " (" + (x.rising ? "morning" : "afternoon") + ", compass azimuth " +
-                cli::fixed(x.azimuth_deg, 2) + ", so --orientation " + cli::fixed(orientation_from_sun(map_az, x.azimuth_deg), 2) + ")";
-      throw UsageError("the sun stands at " + cli::fixed(map_el, 2) + " degrees twice on " + *o.date + " in " +
-                       place_label(*place) + ": give --morning, --afternoon or --orientation" + list);
-    }
-    ParsedTime t;
-    t.utc = crossings[pick].utc;
-    when = t;
-    time_how = std::string("derived from the extracted sun's elevation ") + cli::fixed(map_el, 3) + "° (" +
-               (crossings[pick].rising ? "morning" : "afternoon") +
-               (crossings.size() > 1 ? (expected ? ", chosen by azimuth" : ", as asked") : ", the only crossing") +
-               ", searching " + window + ")";
-    derived.push_back("time " + format_iso8601(t.utc) + ": " + time_how);
-  }
-  const SolarPosition pos = solar_position(when->utc, site);
-  const double sun_elev = 90.0 - pos.zenith_deg;
-  if (sun_elev <= 0.0)
-    throw DataError(o.input, "the sun is below the horizon at " + format_iso8601(when->utc) + " in " +
-                                 place_label(*place) + " (elevation " + cli::fixed(sun_elev, 2) +
-                                 " degrees) but the probe shows one: wrong place, time or zone");
-  if (!orientation) {
-    orientation = orientation_from_sun(map_az, pos.azimuth_deg);
-    orientation_how = "derived from the extracted sun's map azimuth " + cli::fixed(map_az, 3) + "° and its compass azimuth " +
-                      cli::fixed(pos.azimuth_deg, 3) + "°";
-    derived.push_back("orientation " + cli::fixed(*orientation, 3) + "°: " + orientation_how);
-    if (file_orientation && std::abs(std::remainder(*file_orientation - *orientation, 360.0)) > 2.0)
-      cli::warn("the file's probe:orientation " + cli::fixed(*file_orientation, 2) + "° differs from the sun's " +
-                cli::fixed(*orientation, 2) + "°: the sun's is used (give --orientation to impose one)");
-  }
-  const Vec3 sun = direction_from_deg(pos.azimuth_deg - *orientation, sun_elev);
-  const double sun_error = angle_between_deg(sun, sun_seen);
-  if (sun_error > 10.0)
-    throw DataError(o.input, "the computed sun (elevation " + cli::fixed(sun_elev, 2) + ", compass azimuth " +
-                                 cli::fixed(pos.azimuth_deg, 2) + ") is " + cli::fixed(sun_error, 2) +
-                                 " degrees from the extracted one: wrong place, time or orientation");
-  if (sun_error > 2.0)
-    cli::warn("the computed sun is " + cli::fixed(sun_error, 2) + " degrees from the extracted one: check the place, time "
-              "and orientation");
-  const double alpha = sun_elev * kDeg;
-  const int doy = day_of_year(when->utc);
+  const CaptureContext cap = resolve_capture(co, img.meta, map_az, map_el, o.input);
+  for (const auto& w : cap.warnings) cli::warn(w);
+  const ReconstructedSun sun = reconstruct_sun(cap, sun_seen, o.input);
+  if (!sun.warning.empty()) cli::warn(sun.warning);
+  const double sun_elev = cap.sun_elevation_deg;
+  const int doy = day_of_year(cap.time.utc);
 
   // The sky model and its calibration.
-  const std::vector<unsigned char>* mask_ptr = nullptr;
   std::vector<unsigned char> mask;
   if (o.mask) {
     Image m = read_image(*o.mask, ReadOptions{});
@@ -318,128 +126,44 @@ int run_reconstruct(Options& o) {
                                    ", the probe " + std::to_string(img.width()) + "x" + std::to_string(img.height()));
     mask.resize(m.pixel_count());
     for (std::size_t n = 0; n < mask.size(); ++n) mask[n] = m.plane(0)[n] > 0.5f;
-    mask_ptr = &mask;
+    ro.mask = &mask;
   }
-  float max_channel = 0;
-  for (int ch = 0; ch < 3; ++ch)
-    for (std::size_t n = 0; n < img.pixel_count(); ++n) max_channel = std::max(max_channel, img.plane(ch)[n]);
-  SkySampleOptions so;
-  so.count = o.samples;
-  so.sun = sun;
-  so.mask = mask_ptr;
-  // Why: a clipped sky pixel (the camera's maximum) is no measurement of the sky.
-  so.clip_level = 0.999 * max_channel;
-  const auto samples = sample_sky(img, layout, weights, k, so);
-
-  std::optional<SkyFitResult> fitted;
-  SkySpec spec;
-  if (fit || fit_type) {
-    try {
-      fitted = fit ? fit_cie_sky(samples, sun, fo) : fit_standard_type(samples, sun, fo);
-    } catch (const DataError& e) {
-      throw DataError(o.input, e.what());
-    }
-    cli::note(fitted->report);  // Ceres' BriefReport, under -v (build-notes §2.4)
-    spec = fit ? SkySpec::cie_custom(fitted->coefficients) : SkySpec::cie_standard(fitted->standard_type);
-    // Why the median residual: it measures how well the model describes the visible sky whatever
-    // the loss scale (real skies deviate by several per cent per pixel, so most pixels may lie
-    // beyond a 2 % scale while the fit is good); half the sky off by more than 28 % is no fit.
-    if (fitted->median_abs_residual > kMaxMedianResidual)
-      throw DataError(o.input, "the " + std::string(fit ? "fitted CIE sky" : "best standard sky (cie:" +
-                                   std::to_string(fitted->standard_type) + ")") + " is off by more than " +
-                                   cli::fixed(100.0 * (std::exp(fitted->median_abs_residual) - 1.0), 0) +
-                                   " % on half of the visible sky: the model cannot fit this sky (give --mask, or "
-                                   "name a model with --sky)");
-  } else {
-    spec = *named;
-  }
-  const SkyModel model(spec, sun);
-  const IesSky condition = o.daylight ? (*o.daylight == "clear" ? IesSky::kClear : IesSky::kPartlyCloudy)
-                           : daylight_condition(fit ? SkySpec::cie_standard(fitted->nearest_type) : spec);
-  SkyPointCalibration cal;
-  std::string cal_how;
-  try {
-    if (o.sky_pixel) {
-      const auto [x, y] = two_numbers(*o.sky_pixel, "--sky-pixel");
-      cal = calibrate_at_pixel(img, layout, weights, k, model, static_cast<int>(x), static_cast<int>(y));
-      cal_how = "--sky-pixel";
-    } else if (o.sky_point != "auto") {
-      const auto [az, el] = two_numbers(o.sky_point, "--sky-point");
-      if (!(el > 0.0 && el <= 90.0)) throw UsageError("--sky-point: the elevation must be within (0, 90] degrees");
-      double px = 0, py = 0;
-      layout.image_point(direction_from_deg(az, el), &px, &py);
-      cal = calibrate_at_pixel(img, layout, weights, k, model, std::min(static_cast<int>(px), layout.width() - 1),
-                               std::min(static_cast<int>(py), layout.height() - 1));
-      cal_how = "--sky-point";
-    } else if (fitted) {
-      cal.zenith_nits = fitted->zenith_nits;
-      cal.samples_used = fitted->samples;
-      cal_how = "the fit's zenith luminance";
-    } else {
-      cal = calibrate_auto(samples, model);
-      cal_how = "auto";
-    }
-  } catch (const DataError& e) {
-    throw DataError(o.input, e.what());
-  }
-  const double lz_model = model_zenith_nits(model, condition, alpha);
-  DaylightOptions dl;
-  dl.day_of_year = doy;
-  // Why Kasten–Young: RP-21's secant air mass diverges towards the horizon (probe-sky's choice too).
-  dl.air_mass = AirMassModel::kKastenYoung1989;
-  const double edn_model = ies_direct_normal_lux(condition, alpha, dl);
-  const bool to_model = o.scale_to == "model";
-  const double k_out = to_model ? k * lz_model / cal.zenith_nits : k;
-  const double e_sun = to_model ? edn_model : edn_model * cal.zenith_nits / lz_model;
-  const double sky_zenith_out = to_model ? lz_model : cal.zenith_nits;  // absolute, cd/m²
-
-  // The image: sky replaced where asked (in the map's own units), then its new nits per unit.
-  std::size_t replaced = 0;
-  const auto chroma = sky_chromaticity(img, weights, samples);
-  const auto rows = replace_sky(&img, layout, weights, k, model, cal.zenith_nits, chroma, replace, mask_ptr,
-                                o.occluder_ratio, &replaced);
-  const double sky_h_out = measure(img, layout, weights).horizontal_up() * k_out;
+  const auto samples = probe_sky_samples(img, layout, weights, k, sun.direction, ro);
+  const auto fitted = fit_probe_sky(samples, sun.direction, ro, o.input);
+  if (fitted) cli::note(fitted->report);  // Ceres' BriefReport, under -v (build-notes §2.4)
+  const SkyReconstruction r =
+      reconstruct_sky(&img, layout, weights, k, sun.direction, sun_elev, doy, samples, fitted, ro, o.input);
+  const SkyPointCalibration& cal = r.calibration;
+  const double k_out = r.nits_per_unit, e_sun = r.sun_illuminance_lux;
+  const double alpha = sun_elev * kDeg;
 
   // The lights.
-  const std::string lights_rule = "probe-reconstruct " + std::string(fit ? "fit" : fit_type ? "fit-type" : o.sky);
-  const double sun_map_e = sun_in.illuminance_lux * k / lights_k;  // the map's sun at the probe's K
-  for (std::size_t n = 0; n < doc.lights.size(); ++n)
-    if (static_cast<int>(n) != sun_index) doc.lights[n].illuminance_lux *= k_out / lights_k;
-  Light& s = sun_in;
-  const double y_old = weights[0] * s.rgb_irradiance[0] + weights[1] * s.rgb_irradiance[1] + weights[2] * s.rgb_irradiance[2];
-  const double y_new = e_sun / k_out;
-  for (int ch = 0; ch < 3; ++ch)
-    s.rgb_irradiance[ch] = y_old > 0.0 ? s.rgb_irradiance[ch] * y_new / y_old : y_new / (weights[0] + weights[1] + weights[2]);
-  s.extra["map_illuminance_lux"] = round6(sun_map_e);
-  s.extra["extracted_direction"] = {sun_seen.x, sun_seen.y, sun_seen.z};
-  s.direction = sun;
-  azimuth_elevation_deg(sun, &s.azimuth_deg, &s.elevation_deg);
-  s.illuminance_lux = e_sun;
+  const bool fit = o.sky == "fit", fit_type = o.sky == "fit-type";
+  const double sun_map_e = rescale_lights(&doc, sun_index, weights, sun.direction, r);
+  const Light& s = doc.lights[sun_index];
   doc.probe.file = o.output.empty() || o.output == "-" ? o.input : o.output;
   doc.probe.layout = std::string(layout_name(layout.kind()));
   doc.probe.width = layout.width();
   doc.probe.height = layout.height();
-  doc.probe.nits_per_unit = k_out;
-  doc.probe.nits_rule = lights_rule;
-  doc.probe.orientation_deg = *orientation;
-  doc.sky_horizontal_lux = sky_h_out;
+  doc.probe.nits_rule = "probe-reconstruct " + std::string(fit ? "fit" : fit_type ? "fit-type" : o.sky);
+  doc.probe.orientation_deg = cap.orientation_deg;
 
   json rep;
   rep["file"] = o.input;
-  rep["place"] = {{"label", place_label(*place)}, {"latitude_deg", site.latitude_deg},
-                  {"longitude_deg", site.longitude_deg}, {"from", where_how}};
-  rep["time"] = {{"utc", format_iso8601(when->utc)}, {"from", time_how}};
-  rep["orientation_deg"] = round6(*orientation);
-  rep["orientation_from"] = orientation_how;
-  rep["derived"] = derived;
-  rep["sun"] = {{"elevation_deg", round6(sun_elev)}, {"compass_azimuth_deg", round6(pos.azimuth_deg)},
+  rep["place"] = {{"label", place_label(cap.place)}, {"latitude_deg", cap.site.latitude_deg},
+                  {"longitude_deg", cap.site.longitude_deg}, {"from", cap.place_how}};
+  rep["time"] = {{"utc", format_iso8601(cap.time.utc)}, {"from", cap.time_how}};
+  rep["orientation_deg"] = round6(cap.orientation_deg);
+  rep["orientation_from"] = cap.orientation_how;
+  rep["derived"] = cap.derived;
+  rep["sun"] = {{"elevation_deg", round6(sun_elev)}, {"compass_azimuth_deg", round6(cap.sun.azimuth_deg)},
                 {"map_azimuth_deg", round6(s.azimuth_deg)}, {"extracted_elevation_deg", round6(map_el)},
-                {"extracted_map_azimuth_deg", round6(map_az)}, {"direction_difference_deg", round6(sun_error)},
+                {"extracted_map_azimuth_deg", round6(map_az)}, {"direction_difference_deg", round6(sun.difference_deg)},
                 {"day_of_year", doy}};
   json sky;
   sky["model"] = fit ? std::string("fit") : fit_type ? std::string("fit-type") : o.sky;
-  sky["spec"] = spec.name();
-  sky["daylight"] = condition == IesSky::kClear ? "clear" : "partly-cloudy";
+  sky["spec"] = r.spec.name();
+  sky["daylight"] = r.condition == IesSky::kClear ? "clear" : "partly-cloudy";
   if (fitted) {
     sky["fit"] = {{"a", round6(fitted->coefficients.a)}, {"b", round6(fitted->coefficients.b)},
                   {"c", round6(fitted->coefficients.c)}, {"d", round6(fitted->coefficients.d)},
@@ -452,25 +176,25 @@ int run_reconstruct(Options& o) {
     if (fit_type) sky["fit"]["standard_type"] = fitted->standard_type;
   }
   double cal_az = 0, cal_el = 0;
-  const bool has_point = cal_how != "the fit's zenith luminance";
+  const bool has_point = r.calibration_point;
   if (has_point) azimuth_elevation_deg(cal.direction, &cal_az, &cal_el);
-  json cj = {{"from", cal_how}, {"map_zenith_nits", round6(cal.zenith_nits)}, {"samples_used", cal.samples_used}};
+  json cj = {{"from", r.calibration_how}, {"map_zenith_nits", round6(cal.zenith_nits)}, {"samples_used", cal.samples_used}};
   if (has_point)
     cj.update({{"azimuth_deg", round6(cal_az)}, {"elevation_deg", round6(cal_el)}, {"pixel", {cal.x, cal.y}},
                {"map_nits", round6(cal.map_nits)}, {"model_relative", round6(cal.model_relative)}});
   sky["calibration"] = cj;
-  sky["model_zenith_nits"] = round6(lz_model);
-  sky["zenith_nits"] = round6(sky_zenith_out);
+  sky["model_zenith_nits"] = round6(r.model_zenith_nits);
+  sky["zenith_nits"] = round6(r.sky_zenith_nits);
   sky["scale_to"] = o.scale_to;
   sky["nits_per_unit_in"] = round6(k);
   sky["nits_rule_in"] = nits.rule;
   sky["nits_per_unit"] = round6(k_out);
   sky["sky_scale"] = round6(k_out / k);
   sky["replace_sky"] = o.replace_sky;
-  sky["replaced_pixels"] = replaced;
-  sky["horizontal_illuminance_lux"] = round6(sky_h_out);
+  sky["replaced_pixels"] = r.replaced_pixels;
+  sky["horizontal_illuminance_lux"] = round6(r.sky_horizontal_lux);
   rep["sky"] = sky;
-  rep["sun_illuminance_lux"] = {{"map", round6(sun_map_e)}, {"model_direct_normal", round6(edn_model)},
+  rep["sun_illuminance_lux"] = {{"map", round6(sun_map_e)}, {"model_direct_normal", round6(r.model_direct_normal_lux)},
                                 {"reconstructed", round6(e_sun)},
                                 {"reconstructed_horizontal", round6(e_sun * std::sin(alpha))}};
   json details = rep;
@@ -479,7 +203,7 @@ int run_reconstruct(Options& o) {
 
   if (image_out) {
     img.meta.layout = std::string(layout_name(layout.kind()));
-    img.meta.orientation_deg = *orientation;
+    img.meta.orientation_deg = cap.orientation_deg;
     img.meta.nits_per_unit = k_out;
     img.meta.lights_json = dump_lights(doc);
     const bool exr_out = o.output == "-" || extension_of(o.output) == "exr";
@@ -487,7 +211,7 @@ int run_reconstruct(Options& o) {
     // Why patch: only the replaced rows need re-encoding; the rest, and every attribute (the
     // capture metadata too), is copied as it was.
     if (exr_out && o.input != "-" && img.meta.format == "openexr")
-      patched = write_exr_patched(image_out->temp_path(), o.input, img, rows);
+      patched = write_exr_patched(image_out->temp_path(), o.input, img, r.replaced_rows);
     if (!patched) {
       WriteOptions wo;
       wo.half = img.meta.pixel_type == "half";
@@ -509,18 +233,19 @@ int run_reconstruct(Options& o) {
   if (stdout_taken && c.quiet) return kExitOk;
   os << o.input << " (" << doc.probe.layout << " " << layout.width() << "x" << layout.height() << ", " << num(k, 6)
      << " cd/m² per unit: " << nits.rule << ")\n";
-  os << "  place: " << place_label(*place) << " (" << cli::fixed(site.latitude_deg, 4) << ", " << cli::fixed(site.longitude_deg, 4)
-     << ") from " << where_how << "\n";
-  os << "  time: " << format_iso8601(when->utc) << " from " << time_how << "\n";
-  os << "  orientation: " << cli::fixed(*orientation, 3) << "° from " << orientation_how << "\n";
-  os << "  sun: elevation " << cli::fixed(sun_elev, 3) << "°, compass azimuth " << cli::fixed(pos.azimuth_deg, 3) << "° (map "
-     << cli::fixed(s.azimuth_deg, 3) << "°); " << cli::fixed(sun_error, 3) << "° from the extracted sun\n";
-  os << "  sky: " << spec.name() << ", RP-21 " << (condition == IesSky::kClear ? "clear" : "partly cloudy")
-     << " daylight, calibrated by " << cal_how;
+  os << "  place: " << place_label(cap.place) << " (" << cli::fixed(cap.site.latitude_deg, 4) << ", "
+     << cli::fixed(cap.site.longitude_deg, 4) << ") from " << cap.place_how << "\n";
+  os << "  time: " << format_iso8601(cap.time.utc) << " from " << cap.time_how << "\n";
+  os << "  orientation: " << cli::fixed(cap.orientation_deg, 3) << "° from " << cap.orientation_how << "\n";
+  os << "  sun: elevation " << cli::fixed(sun_elev, 3) << "°, compass azimuth " << cli::fixed(cap.sun.azimuth_deg, 3)
+     << "° (map " << cli::fixed(s.azimuth_deg, 3) << "°); " << cli::fixed(sun.difference_deg, 3)
+     << "° from the extracted sun\n";
+  os << "  sky: " << r.spec.name() << ", RP-21 " << (r.condition == IesSky::kClear ? "clear" : "partly cloudy")
+     << " daylight, calibrated by " << r.calibration_how;
   if (has_point)
     os << " at azimuth " << cli::fixed(cal_az, 2) << "°, elevation " << cli::fixed(cal_el, 2) << "° (pixel " << cal.x << ","
        << cal.y << ")";
-  os << ": zenith " << num(cal.zenith_nits, 6) << " cd/m² in the map, " << num(lz_model, 6) << " in the model\n";
+  os << ": zenith " << num(cal.zenith_nits, 6) << " cd/m² in the map, " << num(r.model_zenith_nits, 6) << " in the model\n";
   if (fitted)
     os << "  fit: a " << num(fitted->coefficients.a, 4) << ", b " << num(fitted->coefficients.b, 4) << ", c "
        << num(fitted->coefficients.c, 4) << ", d " << num(fitted->coefficients.d, 4) << ", e "
@@ -528,8 +253,8 @@ int run_reconstruct(Options& o) {
        << num(100 * fitted->rms_inlier, 3) << " %, " << num(100 * fitted->outlier_fraction, 3)
        << " % outliers; nearest standard type " << fitted->nearest_type << "\n";
   os << "  scale to the " << o.scale_to << ": " << num(k_out, 6) << " cd/m² per unit (sky × " << num(k_out / k, 6)
-     << "), sky " << num(sky_h_out, 6) << " lx horizontal";
-  if (replace != ReplaceSky::kNone) os << ", " << replaced << " pixels replaced by the model";
+     << "), sky " << num(r.sky_horizontal_lux, 6) << " lx horizontal";
+  if (ro.replace != ReplaceSky::kNone) os << ", " << r.replaced_pixels << " pixels replaced by the model";
   os << "\n  sun illuminance: " << num(sun_map_e, 7) << " lx from the map -> " << num(e_sun, 7)
      << " lx reconstructed (normal incidence; " << num(e_sun * std::sin(alpha), 7) << " lx horizontal)\n";
   return kExitOk;

@@ -5,6 +5,7 @@
 #include "tool.h"
 
 #include "probe/atmosphere.h"
+#include "probe/capture_context.h"
 #include "probe/capture_metadata.h"
 #include "probe/colorspace.h"
 #include "probe/daylight.h"
@@ -68,14 +69,8 @@ struct SunFromTime {
 // below the horizon is a usage error: the sky models are daytime skies.
 SunFromTime sun_from_place_and_time(const Options& o) {
   SunFromTime s;
-  if (o.place) {
-    s.place = resolve_place(*o.place);
-  } else {
-    const std::string text = *o.lat + " " + *o.lon;
-    auto p = parse_coordinates(text);
-    if (!p) throw UsageError("--lat " + *o.lat + " --lon " + *o.lon + " are not a latitude and a longitude");
-    s.place = *p;
-  }
+  std::string how;
+  s.place = *resolve_capture_place({o.place, o.lat, o.lon}, ImageMeta{}, &how);  // given: run_sky checked
   s.site.latitude_deg = s.place.latitude_deg;
   s.site.longitude_deg = s.place.longitude_deg;
   if (o.elevation_m) s.site.elevation_m = *o.elevation_m;
@@ -84,8 +79,7 @@ SunFromTime sun_from_place_and_time(const Options& o) {
     throw UsageError("--elevation-m must be within -1000…100000 metres");
   // Why the standard atmosphere: refraction needs the pressure; probe-sunpos makes the same choice.
   s.site.pressure_hpa = standard_pressure_hpa(s.site.elevation_m);
-  if (o.tz) parse_time("2000-01-01T12:00", *o.tz);  // an unknown --tz is reported as such
-  const std::string zone = o.tz ? *o.tz : s.place.time_zone;
+  const std::string zone = resolve_time_zone(o.tz, s.place);
   // Why: coordinates carry no zone, and the library's "give a time zone" does not name the option.
   // (Read as UTC only to tell a local time, which comes back with the zone, from Z or an offset.)
   if (zone.empty() && !parse_time(*o.time, "UTC").zone.empty())

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 namespace probe {
@@ -129,51 +128,6 @@ double model_zenith_nits(const SkyModel& model, IesSky condition, double solar_a
   const double f = model.horizontal_factor_sr();
   if (!(f > 0.0)) throw DataError("", "the sky model " + model.spec().name() + " gives no sky illuminance");
   return ies_sky_horizontal_lux(condition, solar_altitude_rad) / f;
-}
-
-std::vector<ElevationCrossing> crossings_on_day(const UtcInstant& date, const std::string& zone, const Site& site,
-                                                double elevation_deg, std::string* window) {
-  UtcInstant day = date;
-  day.hour = day.minute = 0;
-  day.second = 0.0;
-  check_instant(day, "date");
-  UtcInstant from;
-  std::string how;
-  if (!zone.empty()) {
-    from = local_time_to_utc(day, zone, AmbiguousLocalTime::kEarliest, "local midnight").utc;
-    how = "the local day in " + zone;
-  } else {
-    // Why the mean solar day: bare coordinates carry no zone; the 24 hours centred on mean noon
-    // hold the whole daylight arc.
-    from = instant_from_julian_day(julian_day(day) - site.longitude_deg / 360.0);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3f", site.longitude_deg);
-    how = std::string("the mean solar day at longitude ") + buf;
-  }
-  if (window) *window = how;
-  return times_at_elevation(from, 24.0, site, elevation_deg, /*apparent=*/true);
-}
-
-int choose_crossing(const std::vector<ElevationCrossing>& crossings, std::optional<double> expected_az,
-                    std::optional<bool> morning) {
-  if (crossings.empty()) return -1;
-  if (expected_az) {
-    int best = 0;
-    double best_d = 1e9;
-    for (std::size_t n = 0; n < crossings.size(); ++n) {
-      const double d = std::abs(std::remainder(crossings[n].azimuth_deg - *expected_az, 360.0));
-      if (d < best_d) best_d = d, best = static_cast<int>(n);
-    }
-    return best;
-  }
-  if (crossings.size() == 1) return 0;
-  if (morning) {
-    int found = -1, count = 0;
-    for (std::size_t n = 0; n < crossings.size(); ++n)
-      if (crossings[n].rising == *morning) found = static_cast<int>(n), ++count;
-    return count == 1 ? found : -1;
-  }
-  return -1;
 }
 
 double angle_between_deg(const Vec3& a, const Vec3& b) {

@@ -1,9 +1,11 @@
 // Reconstruction of a probe's sun and sky from a sky model (seed §4, DESIGN §7): sky samples,
-// calibration through a sky point, the time of day and the orientation from the extracted sun,
-// the sun's direct illuminance, and replacing occluded sky by the model.
+// calibration through a sky point, and replacing occluded sky by the model (the capture's time of
+// day and orientation from the extracted sun: capture_context.h; the whole reconstruction:
+// sky_reconstruction.h).
 // Invariant: luminances are cd/m² at the probe's nits-per-unit; directions are world (DESIGN §3).
 #pragma once
 
+#include "probe/capture_context.h"
 #include "probe/daylight.h"
 #include "probe/image.h"
 #include "probe/layout.h"
@@ -71,20 +73,6 @@ IesSky daylight_condition(const SkySpec& sky);
 // at the solar altitude, distributed by the model (E_kh / (E_h/L_z)): what probe-sky renders.
 double model_zenith_nits(const SkyModel& model, IesSky condition, double solar_altitude_rad);
 
-
-// The instants of the capture's day at which the sun's apparent elevation is elevation_deg: the
-// local day of `date` (its calendar fields; the time is ignored) in the IANA `zone`, or without a
-// zone the 24 hours centred on mean solar noon at the site's longitude. window, if given, receives
-// which, in words. Throws UsageError for an unknown zone or an invalid date.
-std::vector<ElevationCrossing> crossings_on_day(const UtcInstant& date, const std::string& zone, const Site& site,
-                                                double elevation_deg, std::string* window = nullptr);
-
-// Which elevation crossing is the capture: the one whose compass azimuth is nearest
-// expected_compass_azimuth_deg if given, else the morning one (rising) if *morning, the
-// afternoon one if !*morning. Returns the index, or -1 when nothing decides (several crossings,
-// neither given) or there is no crossing.
-int choose_crossing(const std::vector<ElevationCrossing>& crossings,
-                    std::optional<double> expected_compass_azimuth_deg, std::optional<bool> morning);
 
 // Angle between two directions (degrees), need not be unit.
 double angle_between_deg(const Vec3& a, const Vec3& b);
