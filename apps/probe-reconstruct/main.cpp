@@ -49,6 +49,109 @@ struct Options {
   int samples = 4000;
 };
 
+// What the report shows, from the steps of the reconstruction.
+struct Outcome {
+  const CaptureContext& cap;
+  const ReconstructedSun& sun;
+  const SkyReconstruction& r;
+  const std::optional<SkyFitResult>& fitted;
+  const NitsChoice& nits;
+  double map_azimuth_deg, map_elevation_deg;  // the extracted sun's
+  double sun_map_azimuth_deg;                 // the reconstructed sun's
+  double sun_map_lux;                         // the map's sun at the probe's nits per unit
+  int day_of_year;
+  const SkyPointCalibration& cal = r.calibration;
+  double k = r.nits_per_unit_in, k_out = r.nits_per_unit;  // cd/m² per unit, in and out
+  double e_sun = r.sun_illuminance_lux;                      // reconstructed, normal incidence (lx)
+  double alpha = cap.sun_elevation_deg * kDeg;              // solar altitude (rad)
+};
+
+// The --json report (and the lights document's history entry), keys in their documented order.
+json report_json(const Options& o, const Outcome& x) {
+  const bool fit = o.sky == "fit", fit_type = o.sky == "fit-type";
+  json rep;
+  rep["file"] = o.input;
+  rep["place"] = {{"label", place_label(x.cap.place)}, {"latitude_deg", x.cap.site.latitude_deg},
+                  {"longitude_deg", x.cap.site.longitude_deg}, {"from", x.cap.place_how}};
+  rep["time"] = {{"utc", format_iso8601(x.cap.time.utc)}, {"from", x.cap.time_how}};
+  rep["orientation_deg"] = round6(x.cap.orientation_deg);
+  rep["orientation_from"] = x.cap.orientation_how;
+  rep["derived"] = x.cap.derived;
+  rep["sun"] = {{"elevation_deg", round6(x.cap.sun_elevation_deg)}, {"compass_azimuth_deg", round6(x.cap.sun.azimuth_deg)},
+                {"map_azimuth_deg", round6(x.sun_map_azimuth_deg)}, {"extracted_elevation_deg", round6(x.map_elevation_deg)},
+                {"extracted_map_azimuth_deg", round6(x.map_azimuth_deg)}, {"direction_difference_deg", round6(x.sun.difference_deg)},
+                {"day_of_year", x.day_of_year}};
+  json sky;
+  sky["model"] = fit ? std::string("fit") : fit_type ? std::string("fit-type") : o.sky;
+  sky["spec"] = x.r.spec.name();
+  sky["daylight"] = x.r.condition == IesSky::kClear ? "clear" : "partly-cloudy";
+  if (x.fitted) {
+    sky["fit"] = {{"a", round6(x.fitted->coefficients.a)}, {"b", round6(x.fitted->coefficients.b)},
+                  {"c", round6(x.fitted->coefficients.c)}, {"d", round6(x.fitted->coefficients.d)},
+                  {"e", round6(x.fitted->coefficients.e)}, {"zenith_nits", round6(x.fitted->zenith_nits)},
+                  {"samples", x.fitted->samples}, {"loss", o.loss}, {"loss_scale", o.loss_scale},
+                  {"cost", round6(x.fitted->cost)}, {"rms_inlier", round6(x.fitted->rms_inlier)},
+                  {"median_abs_residual", round6(x.fitted->median_abs_residual)},
+                  {"outlier_fraction", round6(x.fitted->outlier_fraction)},
+                  {"nearest_type", x.fitted->nearest_type}, {"nearest_type_rms", round6(x.fitted->nearest_type_rms)}};
+    if (fit_type) sky["fit"]["standard_type"] = x.fitted->standard_type;
+  }
+  double cal_az = 0, cal_el = 0;
+  if (x.r.calibration_point) azimuth_elevation_deg(x.cal.direction, &cal_az, &cal_el);
+  json cj = {{"from", x.r.calibration_how}, {"map_zenith_nits", round6(x.cal.zenith_nits)}, {"samples_used", x.cal.samples_used}};
+  if (x.r.calibration_point)
+    cj.update({{"azimuth_deg", round6(cal_az)}, {"elevation_deg", round6(cal_el)}, {"pixel", {x.cal.x, x.cal.y}},
+               {"map_nits", round6(x.cal.map_nits)}, {"model_relative", round6(x.cal.model_relative)}});
+  sky["calibration"] = cj;
+  sky["model_zenith_nits"] = round6(x.r.model_zenith_nits);
+  sky["zenith_nits"] = round6(x.r.sky_zenith_nits);
+  sky["scale_to"] = o.scale_to;
+  sky["nits_per_unit_in"] = round6(x.k);
+  sky["nits_rule_in"] = x.nits.rule;
+  sky["nits_per_unit"] = round6(x.k_out);
+  sky["sky_scale"] = round6(x.k_out / x.k);
+  sky["replace_sky"] = o.replace_sky;
+  sky["replaced_pixels"] = x.r.replaced_pixels;
+  sky["horizontal_illuminance_lux"] = round6(x.r.sky_horizontal_lux);
+  rep["sky"] = sky;
+  rep["sun_illuminance_lux"] = {{"map", round6(x.sun_map_lux)}, {"model_direct_normal", round6(x.r.model_direct_normal_lux)},
+                                {"reconstructed", round6(x.e_sun)},
+                                {"reconstructed_horizontal", round6(x.e_sun * std::sin(x.alpha))}};
+  return rep;
+}
+
+// The text report.
+void print_report(std::ostream& os, const Options& o, const Outcome& x, const Layout& layout) {
+  double cal_az = 0, cal_el = 0;
+  if (x.r.calibration_point) azimuth_elevation_deg(x.cal.direction, &cal_az, &cal_el);
+  os << o.input << " (" << layout_name(layout.kind()) << " " << layout.width() << "x" << layout.height() << ", " << num(x.k, 6)
+     << " cd/m² per unit: " << x.nits.rule << ")\n";
+  os << "  place: " << place_label(x.cap.place) << " (" << cli::fixed(x.cap.site.latitude_deg, 4) << ", "
+     << cli::fixed(x.cap.site.longitude_deg, 4) << ") from " << x.cap.place_how << "\n";
+  os << "  time: " << format_iso8601(x.cap.time.utc) << " from " << x.cap.time_how << "\n";
+  os << "  orientation: " << cli::fixed(x.cap.orientation_deg, 3) << "° from " << x.cap.orientation_how << "\n";
+  os << "  sun: elevation " << cli::fixed(x.cap.sun_elevation_deg, 3) << "°, compass azimuth " << cli::fixed(x.cap.sun.azimuth_deg, 3)
+     << "° (map " << cli::fixed(x.sun_map_azimuth_deg, 3) << "°); " << cli::fixed(x.sun.difference_deg, 3)
+     << "° from the extracted sun\n";
+  os << "  sky: " << x.r.spec.name() << ", RP-21 " << (x.r.condition == IesSky::kClear ? "clear" : "partly cloudy")
+     << " daylight, calibrated by " << x.r.calibration_how;
+  if (x.r.calibration_point)
+    os << " at azimuth " << cli::fixed(cal_az, 2) << "°, elevation " << cli::fixed(cal_el, 2) << "° (pixel " << x.cal.x << ","
+       << x.cal.y << ")";
+  os << ": zenith " << num(x.cal.zenith_nits, 6) << " cd/m² in the map, " << num(x.r.model_zenith_nits, 6) << " in the model\n";
+  if (x.fitted)
+    os << "  fit: a " << num(x.fitted->coefficients.a, 4) << ", b " << num(x.fitted->coefficients.b, 4) << ", c "
+       << num(x.fitted->coefficients.c, 4) << ", d " << num(x.fitted->coefficients.d, 4) << ", e "
+       << num(x.fitted->coefficients.e, 4) << " over " << x.fitted->samples << " samples: inlier RMS "
+       << num(100 * x.fitted->rms_inlier, 3) << " %, " << num(100 * x.fitted->outlier_fraction, 3)
+       << " % outliers; nearest standard type " << x.fitted->nearest_type << "\n";
+  os << "  scale to the " << o.scale_to << ": " << num(x.k_out, 6) << " cd/m² per unit (sky × " << num(x.k_out / x.k, 6)
+     << "), sky " << num(x.r.sky_horizontal_lux, 6) << " lx horizontal";
+  if (o.replace_sky != "none") os << ", " << x.r.replaced_pixels << " pixels replaced by the model";
+  os << "\n  sun illuminance: " << num(x.sun_map_lux, 7) << " lx from the map -> " << num(x.e_sun, 7)
+     << " lx reconstructed (normal incidence; " << num(x.e_sun * std::sin(x.alpha), 7) << " lx horizontal)\n";
+}
+
 int run_reconstruct(Options& o) {
   cli::CommonOptions& c = o.common;
   cli::set_verbosity(c.quiet, c.verbose);
@@ -120,12 +223,7 @@ int run_reconstruct(Options& o) {
   // The sky model and its calibration.
   std::vector<unsigned char> mask;
   if (o.mask) {
-    Image m = read_image(*o.mask, ReadOptions{});
-    if (m.width() != img.width() || m.height() != img.height())
-      throw DataError(*o.mask, "the mask is " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
-                                   ", the probe " + std::to_string(img.width()) + "x" + std::to_string(img.height()));
-    mask.resize(m.pixel_count());
-    for (std::size_t n = 0; n < mask.size(); ++n) mask[n] = m.plane(0)[n] > 0.5f;
+    mask = sky_mask(read_image(*o.mask, ReadOptions{}), img, *o.mask);
     ro.mask = &mask;
   }
   const auto samples = probe_sky_samples(img, layout, weights, k, sun.direction, ro);
@@ -133,9 +231,7 @@ int run_reconstruct(Options& o) {
   if (fitted) cli::note(fitted->report);  // Ceres' BriefReport, under -v (build-notes §2.4)
   const SkyReconstruction r =
       reconstruct_sky(&img, layout, weights, k, sun.direction, sun_elev, doy, samples, fitted, ro, o.input);
-  const SkyPointCalibration& cal = r.calibration;
-  const double k_out = r.nits_per_unit, e_sun = r.sun_illuminance_lux;
-  const double alpha = sun_elev * kDeg;
+  const double k_out = r.nits_per_unit;
 
   // The lights.
   const bool fit = o.sky == "fit", fit_type = o.sky == "fit-type";
@@ -148,55 +244,8 @@ int run_reconstruct(Options& o) {
   doc.probe.nits_rule = "probe-reconstruct " + std::string(fit ? "fit" : fit_type ? "fit-type" : o.sky);
   doc.probe.orientation_deg = cap.orientation_deg;
 
-  json rep;
-  rep["file"] = o.input;
-  rep["place"] = {{"label", place_label(cap.place)}, {"latitude_deg", cap.site.latitude_deg},
-                  {"longitude_deg", cap.site.longitude_deg}, {"from", cap.place_how}};
-  rep["time"] = {{"utc", format_iso8601(cap.time.utc)}, {"from", cap.time_how}};
-  rep["orientation_deg"] = round6(cap.orientation_deg);
-  rep["orientation_from"] = cap.orientation_how;
-  rep["derived"] = cap.derived;
-  rep["sun"] = {{"elevation_deg", round6(sun_elev)}, {"compass_azimuth_deg", round6(cap.sun.azimuth_deg)},
-                {"map_azimuth_deg", round6(s.azimuth_deg)}, {"extracted_elevation_deg", round6(map_el)},
-                {"extracted_map_azimuth_deg", round6(map_az)}, {"direction_difference_deg", round6(sun.difference_deg)},
-                {"day_of_year", doy}};
-  json sky;
-  sky["model"] = fit ? std::string("fit") : fit_type ? std::string("fit-type") : o.sky;
-  sky["spec"] = r.spec.name();
-  sky["daylight"] = r.condition == IesSky::kClear ? "clear" : "partly-cloudy";
-  if (fitted) {
-    sky["fit"] = {{"a", round6(fitted->coefficients.a)}, {"b", round6(fitted->coefficients.b)},
-                  {"c", round6(fitted->coefficients.c)}, {"d", round6(fitted->coefficients.d)},
-                  {"e", round6(fitted->coefficients.e)}, {"zenith_nits", round6(fitted->zenith_nits)},
-                  {"samples", fitted->samples}, {"loss", o.loss}, {"loss_scale", o.loss_scale},
-                  {"cost", round6(fitted->cost)}, {"rms_inlier", round6(fitted->rms_inlier)},
-                  {"median_abs_residual", round6(fitted->median_abs_residual)},
-                  {"outlier_fraction", round6(fitted->outlier_fraction)},
-                  {"nearest_type", fitted->nearest_type}, {"nearest_type_rms", round6(fitted->nearest_type_rms)}};
-    if (fit_type) sky["fit"]["standard_type"] = fitted->standard_type;
-  }
-  double cal_az = 0, cal_el = 0;
-  const bool has_point = r.calibration_point;
-  if (has_point) azimuth_elevation_deg(cal.direction, &cal_az, &cal_el);
-  json cj = {{"from", r.calibration_how}, {"map_zenith_nits", round6(cal.zenith_nits)}, {"samples_used", cal.samples_used}};
-  if (has_point)
-    cj.update({{"azimuth_deg", round6(cal_az)}, {"elevation_deg", round6(cal_el)}, {"pixel", {cal.x, cal.y}},
-               {"map_nits", round6(cal.map_nits)}, {"model_relative", round6(cal.model_relative)}});
-  sky["calibration"] = cj;
-  sky["model_zenith_nits"] = round6(r.model_zenith_nits);
-  sky["zenith_nits"] = round6(r.sky_zenith_nits);
-  sky["scale_to"] = o.scale_to;
-  sky["nits_per_unit_in"] = round6(k);
-  sky["nits_rule_in"] = nits.rule;
-  sky["nits_per_unit"] = round6(k_out);
-  sky["sky_scale"] = round6(k_out / k);
-  sky["replace_sky"] = o.replace_sky;
-  sky["replaced_pixels"] = r.replaced_pixels;
-  sky["horizontal_illuminance_lux"] = round6(r.sky_horizontal_lux);
-  rep["sky"] = sky;
-  rep["sun_illuminance_lux"] = {{"map", round6(sun_map_e)}, {"model_direct_normal", round6(r.model_direct_normal_lux)},
-                                {"reconstructed", round6(e_sun)},
-                                {"reconstructed_horizontal", round6(e_sun * std::sin(alpha))}};
+  const Outcome x{cap, sun, r, fitted, nits, map_az, map_el, s.azimuth_deg, sun_map_e, doy};
+  json rep = report_json(o, x);
   json details = rep;
   details.erase("file");
   doc.append_history("probe-reconstruct", cli::command_line(), details);
@@ -231,32 +280,7 @@ int run_reconstruct(Options& o) {
     return kExitOk;
   }
   if (stdout_taken && c.quiet) return kExitOk;
-  os << o.input << " (" << doc.probe.layout << " " << layout.width() << "x" << layout.height() << ", " << num(k, 6)
-     << " cd/m² per unit: " << nits.rule << ")\n";
-  os << "  place: " << place_label(cap.place) << " (" << cli::fixed(cap.site.latitude_deg, 4) << ", "
-     << cli::fixed(cap.site.longitude_deg, 4) << ") from " << cap.place_how << "\n";
-  os << "  time: " << format_iso8601(cap.time.utc) << " from " << cap.time_how << "\n";
-  os << "  orientation: " << cli::fixed(cap.orientation_deg, 3) << "° from " << cap.orientation_how << "\n";
-  os << "  sun: elevation " << cli::fixed(sun_elev, 3) << "°, compass azimuth " << cli::fixed(cap.sun.azimuth_deg, 3)
-     << "° (map " << cli::fixed(s.azimuth_deg, 3) << "°); " << cli::fixed(sun.difference_deg, 3)
-     << "° from the extracted sun\n";
-  os << "  sky: " << r.spec.name() << ", RP-21 " << (r.condition == IesSky::kClear ? "clear" : "partly cloudy")
-     << " daylight, calibrated by " << r.calibration_how;
-  if (has_point)
-    os << " at azimuth " << cli::fixed(cal_az, 2) << "°, elevation " << cli::fixed(cal_el, 2) << "° (pixel " << cal.x << ","
-       << cal.y << ")";
-  os << ": zenith " << num(cal.zenith_nits, 6) << " cd/m² in the map, " << num(r.model_zenith_nits, 6) << " in the model\n";
-  if (fitted)
-    os << "  fit: a " << num(fitted->coefficients.a, 4) << ", b " << num(fitted->coefficients.b, 4) << ", c "
-       << num(fitted->coefficients.c, 4) << ", d " << num(fitted->coefficients.d, 4) << ", e "
-       << num(fitted->coefficients.e, 4) << " over " << fitted->samples << " samples: inlier RMS "
-       << num(100 * fitted->rms_inlier, 3) << " %, " << num(100 * fitted->outlier_fraction, 3)
-       << " % outliers; nearest standard type " << fitted->nearest_type << "\n";
-  os << "  scale to the " << o.scale_to << ": " << num(k_out, 6) << " cd/m² per unit (sky × " << num(k_out / k, 6)
-     << "), sky " << num(r.sky_horizontal_lux, 6) << " lx horizontal";
-  if (ro.replace != ReplaceSky::kNone) os << ", " << r.replaced_pixels << " pixels replaced by the model";
-  os << "\n  sun illuminance: " << num(sun_map_e, 7) << " lx from the map -> " << num(e_sun, 7)
-     << " lx reconstructed (normal incidence; " << num(e_sun * std::sin(alpha), 7) << " lx horizontal)\n";
+  print_report(os, o, x, layout);
   return kExitOk;
 }
 

@@ -99,6 +99,15 @@ std::optional<SkySpec> named_sky(const ReconstructOptions& o) {
   return o.sky == "ies-clear" ? ies_sky_spec(IesSky::kClear) : parse_sky_spec(o.sky);
 }
 
+std::vector<unsigned char> sky_mask(const Image& m, const Image& img, const std::string& mask_path) {
+  if (m.width() != img.width() || m.height() != img.height())
+    throw DataError(mask_path, "the mask is " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
+                                   ", the probe " + std::to_string(img.width()) + "x" + std::to_string(img.height()));
+  std::vector<unsigned char> mask(m.pixel_count());
+  for (std::size_t n = 0; n < mask.size(); ++n) mask[n] = m.plane(0)[n] > 0.5f;
+  return mask;
+}
+
 std::vector<SkySample> probe_sky_samples(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
                                          double nits_per_unit, const Vec3& sun, const ReconstructOptions& o) {
   float max_channel = 0;

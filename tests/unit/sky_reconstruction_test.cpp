@@ -169,5 +169,23 @@ TEST(SkyReconstruction, TheLightsFollowTheNewScale) {
   EXPECT_DOUBLE_EQ(*doc.sky_horizontal_lux, 20000.0);
 }
 
+// A mask's first channel above 0.5 marks what is not sky; another size than the probe's is refused.
+TEST(SkyReconstruction, AMaskMarksWhatIsNotSky) {
+  Image probe(4, 2), mask(4, 2);
+  const float first[] = {0.0f, 0.5f, 0.51f, 1.0f, 2.0f, -1.0f, 0.25f, 0.75f};
+  for (int n = 0; n < 8; ++n) {
+    mask.plane(0)[n] = first[n];
+    mask.plane(1)[n] = 1.0f;  // the other channels do not count
+  }
+  const std::vector<unsigned char> expected{0, 0, 1, 1, 1, 0, 0, 1};
+  EXPECT_EQ(sky_mask(mask, probe, "m.exr"), expected);
+  try {
+    sky_mask(Image(2, 1), probe, "m.exr");
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_STREQ(e.what(), "\"m.exr\": the mask is 2x1, the probe 4x2");
+  }
+}
+
 }  // namespace
 }  // namespace probe

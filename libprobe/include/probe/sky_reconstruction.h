@@ -52,6 +52,10 @@ struct ReconstructOptions {
 // The named model of options.sky; nullopt for the fits. UsageError for an unknown name.
 std::optional<SkySpec> named_sky(const ReconstructOptions& options);
 
+// A --mask image as a per-pixel exclusion for `probe`: pixels whose first channel exceeds 0.5 are
+// not sky. DataError naming mask_path when its size is not the probe's.
+std::vector<unsigned char> sky_mask(const Image& mask, const Image& probe, const std::string& mask_path);
+
 // The probe's sky samples for the sun `sun` (world): sample_sky() without the masked pixels and
 // those at the image's largest channel value (clipped).
 std::vector<SkySample> probe_sky_samples(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
