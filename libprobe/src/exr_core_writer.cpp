@@ -30,12 +30,16 @@
 namespace probe {
 namespace {
 
-// Why 3: the fastest level whose files are clearly smaller than OpenEXR's own (zlib) ZIP
-// output. Measured on bench/make_probe skies, CPU seconds to write a 16384x8192 half probe and
-// size, against OpenEXR 3.1's C++ writer (9.6 s, 87.6 MB): level 1 3.3 s, 90.1 MB (+3 %);
-// 3 4.6 s, 83.9 MB (-4 %); 4 5.6 s, 82.3 MB (-6 %); 5 8.1 s, 81.9 MB; at 8k level 2 is only
-// 0.4 % smaller than OpenEXR's, and 6 is as slow as zlib.
-constexpr int kDefaultDeflateLevel = 3;
+// libdeflate levels, by measurement on bench/make_probe skies against OpenEXR 3.1's C++ writer
+// (zlib), CPU seconds to write and file size:
+// - half, 16384x8192: OpenEXR 9.6 s, 87.6 MB; level 1 3.3 s, 90.1 MB (+3 %); 3 4.6 s, 83.9 MB
+//   (-4 %); 4 5.6 s, 82.3 MB (-6 %); 5 8.1 s, 81.9 MB. Why 3: the fastest level whose files
+//   are clearly smaller than OpenEXR's (at 8k level 2 is only 0.4 % smaller).
+// - float, 8192x4096: OpenEXR 3.1 s, 23.7 MB; level 3 1.6 s, 25.1 MB (+6 %); 4 1.7 s, 24.4 MB
+//   (+3 %); 6 3.7 s, 23.2 MB (-2 %). Why 4: float's noisy low mantissa bytes need the deeper
+//   match search to stay near OpenEXR's size, and no level is both smaller and faster.
+constexpr int kHalfDeflateLevel = 3;
+constexpr int kFloatDeflateLevel = 4;
 
 // The core library reports errors through a callback (by default it prints to stderr, which
 // libprobe never does); keep the last message for the IoError.
@@ -461,7 +465,8 @@ bool write_exr_core(const std::string& path, const Image& img, bool half,
   if (compression != "zip" && compression != "zips") return false;
   const exr_compression_t ctype = compression == "zip" ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS;
   const int lines = compression == "zip" ? 16 : 1;
-  const int level = deflate_level > 0 ? std::min(deflate_level, 12) : kDefaultDeflateLevel;
+  const int level = deflate_level > 0 ? std::min(deflate_level, 12)
+                                      : half ? kHalfDeflateLevel : kFloatDeflateLevel;
 
   FileSink sink;
   sink.fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);

@@ -333,8 +333,8 @@ std::vector<std::string> write_exr(const std::string& path, const Image& img,
     notes.push_back("values exceed the half-float range (65504): wrote float instead of half");
   }
   // Why: ZIP / ZIPS (the default) take ~2x less CPU through the core API and libdeflate, on
-  // all threads, for files ~4 % smaller; write_exr_core gives false when it does not apply or
-  // PROBE_EXR_CORE=0.
+  // all threads, for files within a few % of OpenEXR's (exr_core_writer.cpp: half 4 % smaller,
+  // float 3 % larger); write_exr_core gives false when it does not apply or PROBE_EXR_CORE=0.
   if (write_exr_core(path, img, half, opt.compression)) return notes;
   Imf::Header h(img.width(), img.height());
   h.compression() = compression;
