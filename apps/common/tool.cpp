@@ -1,6 +1,7 @@
 #include "tool.h"
 
 #include "probe/error.h"
+#include "probe/format.h"
 #include "probe/exr_io.h"
 #include "probe/version.h"
 
@@ -160,21 +161,10 @@ void report_census(const std::string& path, const PixelCensus& c, const ImageMet
   if (meta.alpha_ignored) warn("\"" + path + "\": alpha channel ignored");
 }
 
-std::string num(double v, int precision) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-  return buf;
-}
+std::string num(double v, int precision) { return format_sig(v, precision); }
 
-double round6(double v) {
-  if (v == 0.0 || !std::isfinite(v)) return v;
-  return std::stod(num(v, 6));
-}
+double round6(double v) { return round_sig6(v); }
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v == 0.0 ? 0.0 : v);
-  return buf;
-}
+std::string fixed(double v, int decimals) { return format_fixed(v, decimals); }
 
 }  // namespace probe::cli

@@ -66,8 +66,8 @@ void info(const std::string& message);   // shown unless -q
 // Reports the pixel checks of a finished read (negatives set to 0, NaN set to 0) as warnings.
 void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta);
 
-// Numbers in reports: v with `precision` significant digits (%g), and v rounded to 6 significant
-// digits so that JSON stays readable and golden-testable (build notes §2.6).
+// Numbers in reports (probe/format.h): v with `precision` significant digits (%g), and v rounded
+// to 6 significant digits so that JSON stays readable and golden-testable (build notes §2.6).
 std::string num(double v, int precision = 4);
 double round6(double v);
 // v with `decimals` decimals (%f), never "-0.000".

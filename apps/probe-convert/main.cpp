@@ -59,12 +59,6 @@ void output_size(const Options& o, const Layout& in, LayoutKind to, int* w, int*
   }
 }
 
-std::string fmt(double v, int precision = 6) {
-  std::ostringstream s;
-  s << std::setprecision(precision) << v;
-  return s.str();
-}
-
 int convert(const Options& o) {
   const cli::CommonOptions& c = o.common;
   cli::set_verbosity(c.quiet, c.verbose);
@@ -170,14 +164,14 @@ int convert(const Options& o) {
     j["energy_ratio_out_in"] = energy_ratio;
     std::cout << j.dump() << "\n";
   } else {
+    const double change = (e_in > 0 ? e_out / e_in - 1.0 : 0.0) * 100.0;  // per cent, signed
     std::cout << o.input << " (" << layout_name(in_layout.kind()) << " " << in_layout.width() << "x"
               << in_layout.height() << ") -> " << o.output << " (" << layout_name(to) << " " << ow << "x"
               << oh << ")\n"
-              << "  horizontal illuminance " << fmt(e_in) << " lx in, " << fmt(e_out) << " lx out ("
-              << std::showpos << fmt((e_in > 0 ? e_out / e_in - 1.0 : 0.0) * 100.0, 3) << std::noshowpos
-              << " %)\n"
-              << "  nits per unit " << fmt(k) << " (" << nits.rule << "), orientation "
-              << fmt(*result.meta.orientation_deg) << " deg\n";
+              << "  horizontal illuminance " << cli::num(e_in, 6) << " lx in, " << cli::num(e_out, 6)
+              << " lx out (" << (change >= 0 ? "+" : "") << cli::num(change, 3) << " %)\n"
+              << "  nits per unit " << cli::num(k, 6) << " (" << nits.rule << "), orientation "
+              << cli::num(*result.meta.orientation_deg, 6) << " deg\n";
   }
   return kExitOk;
 }

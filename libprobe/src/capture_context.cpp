@@ -1,5 +1,6 @@
 // Where, when and which way a probe was taken (probe/capture_context.h).
 #include "probe/capture_context.h"
+#include "probe/format.h"
 
 #include "probe/error.h"
 
@@ -10,12 +11,6 @@
 namespace probe {
 
 namespace {
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v == 0.0 ? 0.0 : v);
-  return buf;
-}
 
 bool is_clock_time(const std::string& t) {
   return t.find('-') == std::string::npos && t.find('T') == std::string::npos && t.find(':') != std::string::npos;
@@ -96,7 +91,7 @@ ParsedTime time_from_sun(const CaptureOptions& o, const CaptureContext& c, const
   std::string window;
   const auto crossings = crossings_on_day(date, c.zone, c.site, map_el, &window);
   if (crossings.empty())
-    throw DataError(input, "the sun never reaches the extracted sun's elevation " + fixed(map_el, 2) + " degrees in " +
+    throw DataError(input, "the sun never reaches the extracted sun's elevation " + format_fixed(map_el, 2) + " degrees in " +
                                place_label(c.place) + " on " + *o.date + ": wrong place, date or a tilted probe");
   std::optional<double> expected;
   if (orientation) expected = std::fmod(map_az + *orientation + 720.0, 360.0);
@@ -105,14 +100,14 @@ ParsedTime time_from_sun(const CaptureOptions& o, const CaptureContext& c, const
     std::string list;
     for (const auto& x : crossings)
       list += "\n  " + format_iso8601(x.utc) + " (" + (x.rising ? "morning" : "afternoon") + ", compass azimuth " +
-              fixed(x.azimuth_deg, 2) + ", so --orientation " + fixed(orientation_from_sun(map_az, x.azimuth_deg), 2) +
+              format_fixed(x.azimuth_deg, 2) + ", so --orientation " + format_fixed(orientation_from_sun(map_az, x.azimuth_deg), 2) +
               ")";
-    throw UsageError("the sun stands at " + fixed(map_el, 2) + " degrees twice on " + *o.date + " in " +
+    throw UsageError("the sun stands at " + format_fixed(map_el, 2) + " degrees twice on " + *o.date + " in " +
                      place_label(c.place) + ": give --morning, --afternoon or --orientation" + list);
   }
   ParsedTime t;
   t.utc = crossings[pick].utc;
-  *how = std::string("derived from the extracted sun's elevation ") + fixed(map_el, 3) + "° (" +
+  *how = std::string("derived from the extracted sun's elevation ") + format_fixed(map_el, 3) + "° (" +
          (crossings[pick].rising ? "morning" : "afternoon") +
          (crossings.size() > 1 ? (expected ? ", chosen by azimuth" : ", as asked") : ", the only crossing") +
          ", searching " + window + ")";
@@ -234,16 +229,16 @@ CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, d
   c.sun_elevation_deg = 90.0 - c.sun.zenith_deg;
   if (c.sun_elevation_deg <= 0.0)
     throw DataError(input, "the sun is below the horizon at " + format_iso8601(c.time.utc) + " in " +
-                               place_label(c.place) + " (elevation " + fixed(c.sun_elevation_deg, 2) +
+                               place_label(c.place) + " (elevation " + format_fixed(c.sun_elevation_deg, 2) +
                                " degrees) but the probe shows one: wrong place, time or zone");
   if (!orientation) {
     orientation = orientation_from_sun(map_az, c.sun.azimuth_deg);
-    c.orientation_how = "derived from the extracted sun's map azimuth " + fixed(map_az, 3) +
-                        "° and its compass azimuth " + fixed(c.sun.azimuth_deg, 3) + "°";
-    c.derived.push_back("orientation " + fixed(*orientation, 3) + "°: " + c.orientation_how);
+    c.orientation_how = "derived from the extracted sun's map azimuth " + format_fixed(map_az, 3) +
+                        "° and its compass azimuth " + format_fixed(c.sun.azimuth_deg, 3) + "°";
+    c.derived.push_back("orientation " + format_fixed(*orientation, 3) + "°: " + c.orientation_how);
     if (file_orientation && std::abs(std::remainder(*file_orientation - *orientation, 360.0)) > 2.0)
-      c.warnings.push_back("the file's probe:orientation " + fixed(*file_orientation, 2) + "° differs from the sun's " +
-                           fixed(*orientation, 2) + "°: the sun's is used (give --orientation to impose one)");
+      c.warnings.push_back("the file's probe:orientation " + format_fixed(*file_orientation, 2) + "° differs from the sun's " +
+                           format_fixed(*orientation, 2) + "°: the sun's is used (give --orientation to impose one)");
   }
   c.orientation_deg = *orientation;
   return c;

@@ -1,5 +1,6 @@
 // Capture time and place into image metadata (capture_metadata.h).
 #include "probe/capture_metadata.h"
+#include "probe/format.h"
 
 #include "probe/error.h"
 #include "probe/image.h"
@@ -32,12 +33,6 @@ UtcInstant whole_second_fields(const UtcInstant& utc, double offset_s) {
   return t;
 }
 
-std::string number(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v == 0.0 ? 0.0 : v);  // no "-0"
-  return buf;
-}
-
 }  // namespace
 
 bool set_capture_metadata(const ParsedTime& time, double latitude_deg, double longitude_deg,
@@ -47,16 +42,16 @@ bool set_capture_metadata(const ParsedTime& time, double latitude_deg, double lo
       !std::isfinite(altitude_m.value_or(0.0)) || !std::isfinite(time.utc_offset_s))
     throw UsageError("capture place and UTC offset must be finite numbers");
   // Why 6 decimals: 0.1 m on the ground; EXR then stores them as 32-bit floats (about 4e-6°).
-  const std::string lat = number(latitude_deg, 6), lon = number(longitude_deg, 6);
+  const std::string lat = format_fixed(latitude_deg, 6), lon = format_fixed(longitude_deg, 6);
   meta->extra["latitude"] = lat;
   meta->extra["longitude"] = lon;
   meta->extra["LATLONG"] = lat + " " + lon;
-  if (altitude_m) meta->extra["altitude"] = number(*altitude_m, 2);
+  if (altitude_m) meta->extra["altitude"] = format_fixed(*altitude_m, 2);
   const UtcInstant local = whole_second_fields(time.utc, time.utc_offset_s);
   const UtcInstant utc = whole_second_fields(time.utc, 0.0);
   if (local.year < 0 || local.year > 9999 || utc.year < 0 || utc.year > 9999) return false;
   meta->extra["capDate"] = attribute_date(local);
-  meta->extra["utcOffset"] = number(-std::round(time.utc_offset_s), 0);
+  meta->extra["utcOffset"] = format_fixed(-std::round(time.utc_offset_s), 0);
   meta->extra["CAPDATE"] = attribute_date(local);
   meta->extra["GMT"] = attribute_date(utc);
   return true;

@@ -1,4 +1,5 @@
 #include "probe/compensate.h"
+#include "probe/format.h"
 
 #include "probe/daylight.h"
 #include "probe/error.h"
@@ -13,25 +14,8 @@ namespace {
 using json = nlohmann::ordered_json;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v == 0.0 ? 0.0 : v);
-  return buf;
-}
-
-std::string sig(double v, int digits = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
 // Illuminance in words: whole lux from 100 lx up, 4 digits below.
-std::string lux(double v) { return v >= 100.0 ? fixed(v, 0) : sig(v, 4); }
-
-double round6(double v) {
-  if (v == 0.0 || !std::isfinite(v)) return v;
-  return std::stod(sig(v, 6));
-}
+std::string lux(double v) { return v >= 100.0 ? format_fixed(v, 0) : format_sig(v, 4); }
 
 // The extraction's measure of a source's size: its energy-weighted RMS radius when recorded
 // (probe-sun-extract's extra "spread_deg"), else the radius of a disk of its solid angle.
@@ -154,7 +138,7 @@ Compensation decide_compensation(const LightsDocument& doc, double sky_horizonta
   const std::string number = "light " + std::to_string(c.light + 1);
   if (force && !(l.elevation_deg > 0.0))
     throw DataError(lights_path, "--mode force: " + number + " is at or below the horizon (elevation " +
-                                     fixed(l.elevation_deg, 2) + "°): it has no horizontal illuminance to scale");
+                                     format_fixed(l.elevation_deg, 2) + "°): it has no horizontal illuminance to scale");
   if (force && !(l.illuminance_lux > 0.0))
     throw DataError(lights_path, "--mode force: " + number + " has no illuminance to scale");
   if (force && !(sky_horizontal_lux > 0.0))
@@ -177,23 +161,23 @@ Compensation decide_compensation(const LightsDocument& doc, double sky_horizonta
   // path 10–30 air masses long, which no model here knows (IES clear: ratio 0.24 at 5°, 0.94 at
   // 10°); the sun behind the horizon has nothing to scale.
   sun &= check("elevation", l.elevation_deg >= kAutoMinElevationDeg,
-               fixed(l.elevation_deg, 2) + "° " + (l.elevation_deg >= kAutoMinElevationDeg ? "≥" : "<") + " " +
-                   fixed(kAutoMinElevationDeg, 0) + "°");
+               format_fixed(l.elevation_deg, 2) + "° " + (l.elevation_deg >= kAutoMinElevationDeg ? "≥" : "<") + " " +
+                   format_fixed(kAutoMinElevationDeg, 0) + "°");
   std::string size_what;
   const double size = light_size_deg(l, &size_what);
   // Why 3°: the extraction's own bound for the sun (its glare in real probes stays within
   // ~1°; a lamp shade, a window or a cloud edge is wider).
   sun &= check("size", size <= kSunMaxSpreadDeg,
-               size_what + " " + fixed(size, 2) + "° " + (size <= kSunMaxSpreadDeg ? "≤" : ">") + " " +
-                   fixed(kSunMaxSpreadDeg, 0) + "°");
+               size_what + " " + format_fixed(size, 2) + "° " + (size <= kSunMaxSpreadDeg ? "≤" : ">") + " " +
+                   format_fixed(kSunMaxSpreadDeg, 0) + "°");
   const auto& rgb = l.rgb_irradiance;
   if (rgb[0] > 0.0) {
     const double blue = rgb[2] / rgb[0], green = rgb[1] / rgb[0];
     const bool warm = blue <= kSunMaxBlueRatio && green <= kSunMaxBlueRatio;
     // Why 1.25: the extraction's bound; the sun is neutral to red (low suns), the sky and
     // windows showing it are blue.
-    sun &= check("colour", warm, "b/r " + fixed(blue, 2) + ", g/r " + fixed(green, 2) + (warm ? " ≤ " : ", above ") +
-                                     fixed(kSunMaxBlueRatio, 2) + (warm ? ": neutral or warm" : ": sky or a window"));
+    sun &= check("colour", warm, "b/r " + format_fixed(blue, 2) + ", g/r " + format_fixed(green, 2) + (warm ? " ≤ " : ", above ") +
+                                     format_fixed(kSunMaxBlueRatio, 2) + (warm ? ": neutral or warm" : ": sky or a window"));
   } else {
     sun &= check("colour", rgb[1] <= 0.0 && rgb[2] <= 0.0,
                  rgb[1] <= 0.0 && rgb[2] <= 0.0 ? "no colour recorded" : "no red: not sunlight");
@@ -213,8 +197,8 @@ Compensation decide_compensation(const LightsDocument& doc, double sky_horizonta
   const bool above = l.elevation_deg > 0.0;
   c.target_ratio = above ? target_sun_sky_ratio(o.ratio, l.elevation_deg) : 0.0;
   const std::string target_words =
-      o.ratio.fixed ? "the fixed ratio " + sig(c.target_ratio)
-                    : "the " + c.ratio_source + " ratio " + sig(c.target_ratio) + " at " + fixed(l.elevation_deg, 1) + "°";
+      o.ratio.fixed ? "the fixed ratio " + format_sig(c.target_ratio)
+                    : "the " + c.ratio_source + " ratio " + format_sig(c.target_ratio) + " at " + format_fixed(l.elevation_deg, 1) + "°";
   if (above && sky_horizontal_lux > 0.0) {
     c.normal_lux_after = c.target_ratio * sky_horizontal_lux / std::sin(l.elevation_deg * kDeg);
     c.horizontal_lux_after = c.target_ratio * sky_horizontal_lux;
@@ -236,14 +220,14 @@ Compensation decide_compensation(const LightsDocument& doc, double sky_horizonta
     check("under-estimated", false, !above ? "below the horizon: no sun : sky ratio" : "the cut map's sky is black");
   } else if (l.saturated && c.ratio_before < c.target_ratio) {
     c.under_estimated = true;
-    check("under-estimated", true, "saturated (clipped in the capture), ratio " + sig(c.ratio_before) + " < " + target_words);
+    check("under-estimated", true, "saturated (clipped in the capture), ratio " + format_sig(c.ratio_before) + " < " + target_words);
   } else if (c.ratio_before < bar) {
     c.under_estimated = true;
-    check("under-estimated", true, "ratio " + sig(c.ratio_before) + " < " + sig(o.auto_below, 3) + " × " + target_words);
+    check("under-estimated", true, "ratio " + format_sig(c.ratio_before) + " < " + format_sig(o.auto_below, 3) + " × " + target_words);
   } else {
     c.under_estimated = false;
     check("under-estimated", false,
-          "ratio " + sig(c.ratio_before) + (c.ratio_before >= c.target_ratio ? " ≥ " : " ≥ " + sig(o.auto_below, 3) + " × ") +
+          "ratio " + format_sig(c.ratio_before) + (c.ratio_before >= c.target_ratio ? " ≥ " : " ≥ " + format_sig(o.auto_below, 3) + " × ") +
               target_words + (l.saturated ? " (saturated, but not below the target)" : ", not saturated"));
   }
   bool feasible = true;
@@ -279,7 +263,7 @@ Compensation decide_compensation(const LightsDocument& doc, double sky_horizonta
     case CompensateMode::kForce:
       c.applied = true;
       c.decision = "forced";
-      c.reason = "--mode force: sun : sky " + sig(c.ratio_before) + " set to " + target_words +
+      c.reason = "--mode force: sun : sky " + format_sig(c.ratio_before) + " set to " + target_words +
                  (c.auto_would ? " (auto would too)" : " (auto would not: " + auto_reason + ")");
       break;
     case CompensateMode::kOff:
@@ -333,16 +317,16 @@ json Compensation::to_json() const {
   json checks = json::array();
   for (const auto& k : this->checks) checks.push_back({{"name", k.name}, {"passed", k.passed}, {"detail", k.detail}});
   j["checks"] = checks;
-  j["elevation_deg"] = round6(elevation_deg);
-  j["sky_horizontal_lux"] = round6(sky_horizontal_lux);
-  j["ratio"] = {{"source", ratio_source}, {"target", round6(target_ratio)}};
-  j["before"] = {{"illuminance_lux", round6(normal_lux_before)},
-                 {"horizontal_illuminance_lux", round6(horizontal_lux_before)},
-                 {"sun_sky_ratio", round6(ratio_before)}};
-  j["after"] = {{"illuminance_lux", round6(normal_lux_after)},
-                {"horizontal_illuminance_lux", round6(horizontal_lux_after)},
-                {"sun_sky_ratio", round6(ratio_after)}};
-  j["scale"] = round6(scale);
+  j["elevation_deg"] = round_sig6(elevation_deg);
+  j["sky_horizontal_lux"] = round_sig6(sky_horizontal_lux);
+  j["ratio"] = {{"source", ratio_source}, {"target", round_sig6(target_ratio)}};
+  j["before"] = {{"illuminance_lux", round_sig6(normal_lux_before)},
+                 {"horizontal_illuminance_lux", round_sig6(horizontal_lux_before)},
+                 {"sun_sky_ratio", round_sig6(ratio_before)}};
+  j["after"] = {{"illuminance_lux", round_sig6(normal_lux_after)},
+                {"horizontal_illuminance_lux", round_sig6(horizontal_lux_after)},
+                {"sun_sky_ratio", round_sig6(ratio_after)}};
+  j["scale"] = round_sig6(scale);
   return j;
 }
 

@@ -1,5 +1,6 @@
 // Extraction, stage 3: the fill, the lights, their kinds, and the whole job (extract.h).
 #include "probe/extract.h"
+#include "probe/format.h"
 
 #include "extract_internal.h"
 
@@ -39,14 +40,6 @@ constexpr double kSunBlueMax = 1.25;       // b/r and g/r of the removed light: 
 constexpr double kSunContrastMin = 100.0;  // peak / segment sky level: a camera sees the sun ≥ 100× its sky
 constexpr double kSunProminenceMin = 0.03; // normal illuminance / cut sky's horizontal illuminance
 constexpr double kSunDominance = 3.0;      // × the next source's illuminance
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
 
 struct RingSample {
   Vec3 d;
@@ -291,25 +284,25 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     const double prominence = sky_horizontal_lux > 0.0 ? c.light.illuminance_lux / sky_horizontal_lux : INFINITY;
     const std::string what = "the strongest compact source above the horizon ";
     if (blue > kSunBlueMax || green > kSunBlueMax)
-      refused = what + "is not neutral or warm (b/r " + fixed(blue, 2) + ", g/r " + fixed(green, 2) + " > " +
-                fixed(kSunBlueMax, 2) + "): sky or a window, not the sun";
+      refused = what + "is not neutral or warm (b/r " + format_fixed(blue, 2) + ", g/r " + format_fixed(green, 2) + " > " +
+                format_fixed(kSunBlueMax, 2) + "): sky or a window, not the sun";
     else if (c.contrast < kSunContrastMin && !c.light.saturated)
-      refused = what + "stands only " + fixed(c.contrast, 0) + "× above its sky (< " + fixed(kSunContrastMin, 0) +
+      refused = what + "stands only " + format_fixed(c.contrast, 0) + "× above its sky (< " + format_fixed(kSunContrastMin, 0) +
                 "): a bright speck, not the sun";
     else if (prominence < kSunProminenceMin && !c.light.saturated)
-      refused = what + "gives only " + fixed(100.0 * prominence, 2) + " % of the sky's horizontal illuminance (< " +
-                fixed(100.0 * kSunProminenceMin, 0) + " %): too weak to be the sun";
+      refused = what + "gives only " + format_fixed(100.0 * prominence, 2) + " % of the sky's horizontal illuminance (< " +
+                format_fixed(100.0 * kSunProminenceMin, 0) + " %): too weak to be the sun";
     else if (dominance < kSunDominance)
-      refused = what + "gives only " + fixed(dominance, 2) + "× the next source (< " + fixed(kSunDominance, 0) +
+      refused = what + "gives only " + format_fixed(dominance, 2) + "× the next source (< " + format_fixed(kSunDominance, 0) +
                 "): lamps or clouds, not one sun";
     else {
       sun = static_cast<int>(n);
       s[n].light.kind = "sun";
       s[n].light.extra["kind_reason"] =
-          "strongest compact source above the horizon (spread " + fixed(c.spread_deg, 2) + "°), neutral or warm (b/r " +
-          fixed(blue, 2) + "), " + fixed(c.contrast, 0) + "× its sky, " + fixed(100.0 * prominence, 1) +
+          "strongest compact source above the horizon (spread " + format_fixed(c.spread_deg, 2) + "°), neutral or warm (b/r " +
+          format_fixed(blue, 2) + "), " + format_fixed(c.contrast, 0) + "× its sky, " + format_fixed(100.0 * prominence, 1) +
           " % of the sky's illuminance, " +
-          (std::isfinite(dominance) ? fixed(dominance, 1) + "× the next source" : "the only source");
+          (std::isfinite(dominance) ? format_fixed(dominance, 1) + "× the next source" : "the only source");
     }
     break;
   }
@@ -324,7 +317,7 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     if (c.light.elevation_deg <= 0.0) why = "below the horizon";
     else if (part_of_area(c)) why = "part of a larger bright area (borders a source of similar strength)";
     else if (c.spread_deg > kSunSpreadMaxDeg)
-      why = "not compact (spread " + fixed(c.spread_deg, 2) + "° > " + fixed(kSunSpreadMaxDeg, 1) + "°)";
+      why = "not compact (spread " + format_fixed(c.spread_deg, 2) + "° > " + format_fixed(kSunSpreadMaxDeg, 1) + "°)";
     else if (sun >= 0) why = "weaker than the sun";
     else why = refused;
     c.light.extra["kind_reason"] = why;

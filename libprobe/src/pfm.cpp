@@ -2,6 +2,7 @@
 // by whitespace, one whitespace byte, then width × height × channels 32-bit floats, rows from
 // the bottom of the image to the top, in the byte order the scale's sign gives.
 #include "probe/pfm.h"
+#include "probe/format.h"
 
 #include "probe/error.h"
 
@@ -131,12 +132,6 @@ PfmHeader parse_header(const unsigned char* p, std::size_t n, const std::string&
   return h;
 }
 
-std::string number_text(double v) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
-}
-
 class PfmSource final : public RowSource {
  public:
   explicit PfmSource(const std::string& path) : path_(path) {
@@ -201,7 +196,7 @@ class PfmSource final : public RowSource {
     meta_.format = "pfm";
     meta_.pixel_type = "float";
     meta_.source_channels = header_.channels;
-    meta_.extra["pfm:scale"] = number_text(header_.scale);
+    meta_.extra["pfm:scale"] = format_shortest(header_.scale);
     // Why: PFM stores the top row last, so a short file misses the top of the image; a regular
     // file's size tells that at open rather than at the first read.
     if (S_ISREG(st.st_mode)) {

@@ -1,6 +1,7 @@
 // Radiance RGBE reader and writer. Format reference: Radiance src/common/color.c (scanline
 // encodings, colr_color/setcolr), header.c and resolu.c (header and resolution string).
 #include "probe/rgbe.h"
+#include "probe/format.h"
 
 #include "probe/error.h"
 #include "probe/version.h"
@@ -809,13 +810,6 @@ void encode_row(const Image& img, int y, std::vector<std::uint8_t>& planes,
   for (int c = 0; c < 4; ++c) encode_channel(planes.data() + c * std::size_t(w), w, out);
 }
 
-// Shortest text that reads back as the same double.
-std::string number_text(double v) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
-}
-
 // Header values are single lines.
 std::string one_line(std::string s) {
   std::replace_if(s.begin(), s.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
@@ -827,16 +821,16 @@ std::string make_header(const Image& img) {
   std::string h = "#?RADIANCE\nSOFTWARE=probe-tools " + std::string(kVersion) + "\n";
   // Why: the pixels are written as they are, so an EXPOSURE the source declared still holds.
   if (m.radiance_exposure && *m.radiance_exposure != 1.0)
-    h += "EXPOSURE=" + number_text(*m.radiance_exposure) + "\n";
+    h += "EXPOSURE=" + format_shortest(*m.radiance_exposure) + "\n";
   if (const auto& c = m.chromaticities) {
     h += "PRIMARIES=";
     for (const auto& xy : {c->red, c->green, c->blue, c->white})
-      h += " " + number_text(xy[0]) + " " + number_text(xy[1]);
+      h += " " + format_shortest(xy[0]) + " " + format_shortest(xy[1]);
     h += "\n";
   }
   if (m.layout) h += "PROBE_LAYOUT=" + one_line(*m.layout) + "\n";
-  if (m.orientation_deg) h += "PROBE_ORIENTATION=" + number_text(*m.orientation_deg) + "\n";
-  if (m.nits_per_unit) h += "PROBE_NITS_PER_UNIT=" + number_text(*m.nits_per_unit) + "\n";
+  if (m.orientation_deg) h += "PROBE_ORIENTATION=" + format_shortest(*m.orientation_deg) + "\n";
+  if (m.nits_per_unit) h += "PROBE_NITS_PER_UNIT=" + format_shortest(*m.nits_per_unit) + "\n";
   if (m.colorspace) h += "PROBE_COLORSPACE=" + one_line(*m.colorspace) + "\n";
   if (!m.lights_json.empty()) h += "PROBE_LIGHTS=" + one_line(m.lights_json) + "\n";
   for (const auto& [key, value] : m.extra) {

@@ -1,5 +1,6 @@
 // A cut probe's sun and sky rebuilt from a sky model (probe/sky_reconstruction.h).
 #include "probe/sky_reconstruction.h"
+#include "probe/format.h"
 
 #include "probe/error.h"
 #include "probe/photometry.h"
@@ -17,19 +18,6 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kMaxMedianResidual = 0.25;  // ln units: a median luminance error of 28 %
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v == 0.0 ? 0.0 : v);
-  return buf;
-}
-
-// Six significant digits, as the reports print them.
-double round6(double v) {
-  if (v == 0.0 || !std::isfinite(v)) return v;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return std::stod(buf);
-}
 
 // "A,B" → two numbers; UsageError naming the option otherwise.
 std::pair<double, double> two_numbers(const std::string& text, const std::string& option) {
@@ -85,11 +73,11 @@ ReconstructedSun reconstruct_sun(const CaptureContext& c, const Vec3& extracted,
   r.direction = direction_from_deg(c.sun.azimuth_deg - c.orientation_deg, c.sun_elevation_deg);
   r.difference_deg = angle_between_deg(r.direction, extracted);
   if (r.difference_deg > 10.0)
-    throw DataError(input, "the computed sun (elevation " + fixed(c.sun_elevation_deg, 2) + ", compass azimuth " +
-                               fixed(c.sun.azimuth_deg, 2) + ") is " + fixed(r.difference_deg, 2) +
+    throw DataError(input, "the computed sun (elevation " + format_fixed(c.sun_elevation_deg, 2) + ", compass azimuth " +
+                               format_fixed(c.sun.azimuth_deg, 2) + ") is " + format_fixed(r.difference_deg, 2) +
                                " degrees from the extracted one: wrong place, time or orientation");
   if (r.difference_deg > 2.0)
-    r.warning = "the computed sun is " + fixed(r.difference_deg, 2) +
+    r.warning = "the computed sun is " + format_fixed(r.difference_deg, 2) +
                 " degrees from the extracted one: check the place, time and orientation";
   return r;
 }
@@ -146,7 +134,7 @@ SkyReconstruction reconstruct_sky(Image* img, const Layout& layout, const std::a
     if (fitted->median_abs_residual > kMaxMedianResidual)
       throw DataError(input, "the " + std::string(fit ? "fitted CIE sky" : "best standard sky (cie:" +
                                  std::to_string(fitted->standard_type) + ")") + " is off by more than " +
-                                 fixed(100.0 * (std::exp(fitted->median_abs_residual) - 1.0), 0) +
+                                 format_fixed(100.0 * (std::exp(fitted->median_abs_residual) - 1.0), 0) +
                                  " % on half of the visible sky: the model cannot fit this sky (give --mask, or "
                                  "name a model with --sky)");
   } else {
@@ -196,7 +184,7 @@ double rescale_lights(LightsDocument* doc, int sun_index, const std::array<doubl
   const double y_new = r.sun_illuminance_lux / k_out;
   for (int ch = 0; ch < 3; ++ch)
     s.rgb_irradiance[ch] = y_old > 0.0 ? s.rgb_irradiance[ch] * y_new / y_old : y_new / (weights[0] + weights[1] + weights[2]);
-  s.extra["map_illuminance_lux"] = round6(sun_map_e);
+  s.extra["map_illuminance_lux"] = round_sig6(sun_map_e);
   s.extra["extracted_direction"] = {seen.x, seen.y, seen.z};
   s.direction = sun;
   azimuth_elevation_deg(sun, &s.azimuth_deg, &s.elevation_deg);

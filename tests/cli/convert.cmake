@@ -91,3 +91,6 @@ cli_test(convert.colorspace-roundtrip RC 0
   CHECK "sh ${CMAKE_CURRENT_SOURCE_DIR}/rel.sh $(sed 's/.*horizontal_illuminance_lux_in.:\\([0-9.e+-]*\\).*/\\1/' e.json) $(sed 's/.*horizontal_illuminance_lux_in.:\\([0-9.e+-]*\\).*/\\1/' a.json) 0.0001")
 cli_test(convert.preview-refuses-colorspace-out RC 64 CMD "${C} ${SAMPLE} --colorspace-out acescg -o p.png"
   STDERR "display-referred" CHECK "${NO_LEFTOVERS}")
+# The readable summary: illuminance in and out and their signed change in per cent.
+cli_test(convert.text-summary RC 0 CMD "${C} ${SAMPLE} --to cube-vcross -o x.exr"
+  STDOUT "\n  horizontal illuminance [0-9.e+]+ lx in, [0-9.e+]+ lx out \\([-+][0-9.e+-]+ %\\)\n  nits per unit ")
