@@ -4,7 +4,6 @@
 // also go into the output's capture metadata.
 #include "tool.h"
 
-#include "probe/atmosphere.h"
 #include "probe/capture_context.h"
 #include "probe/capture_metadata.h"
 #include "probe/colorspace.h"
@@ -71,14 +70,7 @@ SunFromTime sun_from_place_and_time(const Options& o) {
   SunFromTime s;
   std::string how;
   s.place = *resolve_capture_place({o.place, o.lat, o.lon}, ImageMeta{}, &how);  // given: run_sky checked
-  s.site.latitude_deg = s.place.latitude_deg;
-  s.site.longitude_deg = s.place.longitude_deg;
-  if (o.elevation_m) s.site.elevation_m = *o.elevation_m;
-  else if (s.place.elevation_m) s.site.elevation_m = *s.place.elevation_m;
-  if (!(s.site.elevation_m >= -1000.0 && s.site.elevation_m <= 100000.0))
-    throw UsageError("--elevation-m must be within -1000…100000 metres");
-  // Why the standard atmosphere: refraction needs the pressure; probe-sunpos makes the same choice.
-  s.site.pressure_hpa = standard_pressure_hpa(s.site.elevation_m);
+  s.site = capture_site(s.place, o.elevation_m);
   const std::string zone = resolve_time_zone(o.tz, s.place);
   // Why: coordinates carry no zone, and the library's "give a time zone" does not name the option.
   // (Read as UTC only to tell a local time, which comes back with the zone, from Z or an offset.)

@@ -1,11 +1,13 @@
 // Where, when and which way a probe was taken (probe/capture_context.h).
 #include "probe/capture_context.h"
-#include "probe/format.h"
 
+#include "probe/atmosphere.h"
 #include "probe/error.h"
+#include "probe/format.h"
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace probe {
@@ -189,6 +191,25 @@ int choose_crossing(const std::vector<ElevationCrossing>& crossings, std::option
   return -1;
 }
 
+Site capture_site(const Place& place, std::optional<double> elevation_m, const ImageMeta& meta) {
+  Site site;
+  site.latitude_deg = place.latitude_deg;
+  site.longitude_deg = place.longitude_deg;
+  if (elevation_m) {
+    site.elevation_m = *elevation_m;
+  } else if (place.elevation_m) {
+    site.elevation_m = *place.elevation_m;
+  } else if (const auto it = meta.extra.find("altitude"); it != meta.extra.end()) {
+    char* end = nullptr;
+    const double v = std::strtod(it->second.c_str(), &end);
+    if (end != it->second.c_str() && std::isfinite(v)) site.elevation_m = v;
+  }
+  if (!(site.elevation_m >= -1000.0 && site.elevation_m <= 100000.0))
+    throw UsageError("--elevation-m must be within -1000…100000 metres (here " + format_fixed(site.elevation_m, 1) + ")");
+  site.pressure_hpa = standard_pressure_hpa(site.elevation_m);
+  return site;
+}
+
 CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, double map_az, double map_el,
                                const std::string& input) {
   CaptureContext c;
@@ -196,9 +217,7 @@ CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, d
   const auto place = resolve_capture_place(o.where, meta, &c.place_how);
   if (!place) throw UsageError("where was the probe taken? give --place NAME or --lat DEG --lon DEG");
   c.place = *place;
-  c.site.latitude_deg = c.place.latitude_deg;
-  c.site.longitude_deg = c.place.longitude_deg;
-  if (o.elevation_m) c.site.elevation_m = *o.elevation_m;
+  c.site = capture_site(c.place, o.elevation_m, meta);
   c.zone = resolve_time_zone(o.tz, c.place);
 
   // Orientation: --orientation; else, when the time is known, derived from the sun (below); else a

@@ -232,5 +232,26 @@ TEST(CaptureContext, TheZoneIsTheOptionsOrThePlaces) {
   EXPECT_THROW(resolve_time_zone(std::string("Mars/Olympus"), p), UsageError);
 }
 
+// The observer: the elevation given, else the place's, else the file's altitude attribute, and
+// the standard atmosphere's pressure there (ISO 2533's table: 795.01 hPa at 2000 m geometric,
+// 1013.25 at sea level; the table's 5 digits, hence 0.01).
+TEST(CaptureContext, TheSiteTakesTheElevationAndItsStandardPressure) {
+  Place p;
+  p.latitude_deg = 39.74;
+  p.longitude_deg = -105.18;
+  Site s = capture_site(p, 2000.0);
+  EXPECT_EQ(s.latitude_deg, 39.74);
+  EXPECT_EQ(s.elevation_m, 2000.0);
+  EXPECT_NEAR(s.pressure_hpa, 795.01, 0.01);
+  EXPECT_NEAR(capture_site(p, std::nullopt).pressure_hpa, 1013.25, 1e-9);
+  ImageMeta meta;
+  meta.extra["altitude"] = "2000";
+  EXPECT_EQ(capture_site(p, std::nullopt, meta).elevation_m, 2000.0);  // the file's altitude
+  EXPECT_EQ(capture_site(p, 10.0, meta).elevation_m, 10.0);           // the option first
+  p.elevation_m = 1829.0;
+  EXPECT_EQ(capture_site(p, std::nullopt, meta).elevation_m, 1829.0);  // then the place's
+  EXPECT_THROW(capture_site(p, 200000.0), UsageError);
+}
+
 }  // namespace
 }  // namespace probe

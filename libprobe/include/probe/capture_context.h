@@ -31,6 +31,12 @@ std::optional<Place> resolve_capture_place(const PlaceOptions& options, const Im
 // know it), else the place's own (empty for bare coordinates).
 std::string resolve_time_zone(const std::optional<std::string>& tz, const Place& place);
 
+// The observer at a place: its coordinates, the elevation given (else the place's, else the
+// file's altitude attribute, else 0) and the ICAO standard atmosphere's pressure there (ISO 2533;
+// refraction needs one, and probe-sunpos makes the same choice). UsageError (naming
+// --elevation-m) outside -1000…100000 m.
+Site capture_site(const Place& place, std::optional<double> elevation_m, const ImageMeta& meta = ImageMeta{});
+
 // The local day's instants at which the sun's apparent elevation is elevation_deg: the day of
 // `date` (its calendar fields; the time is ignored) in the IANA `zone`, or without a zone the 24
 // hours centred on mean solar noon at the site's longitude. window, if given, receives which, in
@@ -48,7 +54,7 @@ int choose_crossing(const std::vector<ElevationCrossing>& crossings,
 // probe-reconstruct's where/when/which-way options, as given.
 struct CaptureOptions {
   PlaceOptions where;
-  std::optional<double> elevation_m;      // observer above sea level (m); default 0
+  std::optional<double> elevation_m;      // observer above sea level (m); default: capture_site()'s
   std::optional<std::string> date;        // local date YYYY-MM-DD
   std::optional<std::string> time;        // HH:MM[:SS] local on date, or ISO 8601
   std::optional<std::string> tz;          // IANA zone (default: the place's)
