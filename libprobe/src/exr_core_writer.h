@@ -1,6 +1,7 @@
 // The fast path for writing ZIP / ZIPS scanline EXR: OpenEXR's core C API writes the header and
 // the chunk table, our code packs, predicts and deflates the chunks with libdeflate on several
-// threads. Files carry the same attributes as the C++ path and decode to the same samples.
+// threads. Files carry the same attributes as the C++ path (plus the core library's
+// type = "scanlineimage", which the C++ writer leaves implicit) and decode to the same samples.
 // Setting PROBE_EXR_CORE=0 in the environment turns it off (escape hatch: the C++ path is used).
 #pragma once
 
@@ -15,7 +16,8 @@ namespace probe {
 // write_exr's C++ path sets from img.meta. The caller has already decided `half` (write_exr
 // switches to float when a value exceeds 65504). Chunks are compressed on
 // max(1, Imf::globalThreadCount()) threads (set_exr_threads, the tools' --threads) and written
-// in order through a window of a few chunks, so memory beyond img is a few MB, whatever its size.
+// in order through a window of 2 × threads + 2 chunks, so memory beyond img stays under ~25 MB
+// (16k float, 2 threads: 3 MB a chunk) whatever the image's height.
 // Returns false, having done nothing, when this path does not apply: PROBE_EXR_CORE is "0",
 // compression is neither "zip" nor "zips", or the host is not little-endian.
 // Throws IoError(kExitCantCreate) when the file cannot be created, IoError(kExitIo) when
