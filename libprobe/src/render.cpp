@@ -430,7 +430,8 @@ struct Scene::Impl {
           }
         }
       }
-      if (depth + 1 >= s.max_depth) return;
+      // The BSDF sample, also at the last vertex: its escape to the map is the BSDF strategy's
+      // share of the map's light (MIS), which NEE's weight left out; only the bounce stops there.
       Vec3 wi;
       double pb = 0;
       const Rgb weight = m->sample(n, wo, inside, rng, &wi, &pb);
@@ -441,6 +442,7 @@ struct Scene::Impl {
         escape(wi, m->delta(), pb, beta, L);
         return;
       }
+      if (depth + 1 >= s.max_depth) return;
       hit = next;
       wo = -wi;
       m = material(hit);

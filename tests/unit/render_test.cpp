@@ -90,11 +90,15 @@ RenderSettings small(int w) {
 TEST(Render, FurnaceLambertianSphereIsAlbedoTimesRadiance) {
   const Layout layout(LayoutKind::kLatLong, 32, 16);
   const Image env = uniform_map(layout, 2.0f);
+  // Depth 1 (direct light only) too: a convex sphere sees only the map, so one vertex, its light
+  // samples and its BSDF sample to the map must already give ρ·L (both MIS strategies).
+  for (int depth : {1, 5})
   for (SamplingMode mode : {SamplingMode::kMis, SamplingMode::kBsdf}) {
     RenderSettings s = small(48);
     s.spp = 256;
     s.ground = false;
     s.albedo = 0.5;
+    s.max_depth = depth;
     s.sampling = mode;
     const Image img = Scene(env, layout, kW, {}, s).render();
     double sum = 0, sum2 = 0;
