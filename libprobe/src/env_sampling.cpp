@@ -157,7 +157,8 @@ double EnvSampler::rest_probability(int i, int j) const {
 
 double EnvSampler::point_density(int i, int j, double x, double y) const {
   if (layout_.kind() == LayoutKind::kLatLong) {
-    const double om = layout_.solid_angle(i, j);
+    // The pixel's band, from the same row edges sample_in_pixel() draws in (no trigonometry).
+    const double om = 2 * kPi / w_ * (band_z_[j] - band_z_[j + 1]);
     return om > 0 ? 1.0 / om : 0.0;
   }
   const double jac = layout_jacobian(layout_, i, j, x, y);
