@@ -14,7 +14,7 @@ The scene is built from the same parameters as probe-render-sphere (render.h / r
   RGB irradiance at normal incidence in the probe's pixel units x sr = Mitsuba's `irradiance`.
 
   mitsuba_scene.py render ENV.exr [--lights L.json] --spp N -o OUT.exr [--threads 2] [--seed S]
-      [--passes K] [--repeat R] [--sampling mis|bsdf] [--max-depth 5] ...
+      [--passes K] [--repeat R] [--max-depth 5] [camera, albedo options as probe-render-sphere's]
       prints one JSON line: load_s, render_s (each repeat; the first includes JIT compilation),
       write_s, versions.
   mitsuba_scene.py check-envmap [--width 64 --height 32]   checks the envmap frame.
