@@ -1,10 +1,12 @@
 #include "tool.h"
 
 #include "probe/error.h"
-#include "probe/format.h"
 #include "probe/exr_io.h"
+#include "probe/format.h"
+#include "probe/image_io.h"
 #include "probe/version.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -116,6 +118,30 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets) {
 
 const std::vector<std::string>& command_line() { return g_args; }
 
+namespace {
+
+// Interrupted (Ctrl-C, make's SIGTERM, a closed terminal): remove the unfinished outputs'
+// temporaries, then die of the same signal, so that make and the shell see what happened.
+void on_fatal_signal(int sig) {
+  unlink_pending_outputs();
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+void install_signal_cleanup() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+    struct sigaction old {};
+    // A signal the caller ignores (nohup, a background job's SIGINT) stays ignored.
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    struct sigaction sa {};
+    sa.sa_handler = on_fatal_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
+
+}  // namespace
+
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   g_args.assign(argv + (argc > 0 ? 1 : 0), argv + argc);
   app.set_version_flag("--version", std::string(app.get_name()) + " " + kVersion);
@@ -135,6 +161,7 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
               << "Run with --help for more information.\n";
     return kExitUsage;
   }
+  install_signal_cleanup();
   try {
     return body();
   } catch (const Error& e) {

@@ -11,10 +11,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -233,6 +235,40 @@ bool same_file(const std::string& a, const std::string& b) {
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+namespace {
+
+// The temporaries of live AtomicOutputs, for unlink_pending_outputs(): lock-free slots holding
+// strdup'ed paths, so that a signal handler may read them at any moment.
+constexpr int kPendingSlots = 32;
+std::atomic<char*> g_pending[kPendingSlots];
+
+void track_pending(const std::string& path) {
+  char* copy = ::strdup(path.c_str());
+  if (!copy) return;
+  for (auto& slot : g_pending) {
+    char* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, copy)) return;
+  }
+  std::free(copy);  // all slots taken: this one is not cleaned up on a signal
+}
+
+void untrack_pending(const std::string& path) {
+  for (auto& slot : g_pending) {
+    char* p = slot.load();
+    if (p && path == p && slot.compare_exchange_strong(p, nullptr)) {
+      std::free(p);
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+void unlink_pending_outputs() noexcept {
+  for (auto& slot : g_pending)
+    if (char* p = slot.load()) ::unlink(p);
+}
+
 AtomicOutput::AtomicOutput(std::string target) : target_(std::move(target)) {
   std::string dir, ext;
   if (target_ == "-") {
@@ -258,10 +294,12 @@ AtomicOutput::AtomicOutput(std::string target) : target_(std::move(target)) {
     throw IoError(kExitCantCreate, target_, std::string("cannot create output: ") + strerror(errno));
   ::close(fd);
   temp_ = name.data();
+  track_pending(temp_);
 }
 
 AtomicOutput::~AtomicOutput() {
   if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
+  if (!committed_) untrack_pending(temp_);
 }
 
 void AtomicOutput::commit() {
@@ -289,6 +327,7 @@ void AtomicOutput::commit() {
       }
     }
     ::close(fd);
+    untrack_pending(temp_);
     ::unlink(temp_.c_str());
     committed_ = true;
     return;
@@ -297,6 +336,7 @@ void AtomicOutput::commit() {
   ::close(fd);
   if (::rename(temp_.c_str(), target_.c_str()) != 0)
     throw IoError(kExitCantCreate, target_, std::string("cannot rename into place: ") + strerror(errno));
+  untrack_pending(temp_);  // (a signal in between unlinks a name that no longer exists)
   committed_ = true;
 }
 

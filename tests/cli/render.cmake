@@ -109,3 +109,13 @@ cli_test(render.disks-and-radius RC 64 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr -
 # The map sampled as one distribution (no light splitting) is the same light transport.
 cli_test(render.validate-no-map-split RC 0 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --no-map-split --validate --validate-samples 200000 --json"
   STDOUT "\"pass\":true}\n$")
+# Interrupted (make's SIGTERM, a closed terminal's SIGHUP): the tool dies of the signal
+# (128 + 15, 128 + 1) and leaves neither its target nor its hidden temporary.
+foreach(sig TERM:143 HUP:129)
+  string(REPLACE ":" ";" pair ${sig})
+  list(GET pair 0 name)
+  list(GET pair 1 code)
+  cli_test(render.interrupted-${name} RC 0 SETUP "${RS_SKY}"
+    CMD "sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupted.sh ${name} ok.exr ${RS} in-sky.exr -o ok.exr --width 64 --height 64 --spp 1000000 -q"
+    STDOUT "^status ${code}\nnothing left\n$" STDERR "^(Terminated|Hangup)?\n*$")
+endforeach()

@@ -77,6 +77,11 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+// Removes the temporaries of every AtomicOutput not yet committed or destroyed (up to 32 at a
+// time are tracked). Async-signal-safe: for a tool's SIGINT/SIGTERM handler, so that an
+// interrupted run leaves neither its target nor a hidden temporary behind.
+void unlink_pending_outputs() noexcept;
+
 // Writes img to path atomically, the format chosen by the extension: .exr (OpenEXR), .hdr/.pic
 // (RGBE), .pfm, anything else through the OpenImageIO plugin (.tif float, ...). "-" writes EXR
 // to standard output, refused when it is a terminal. Returns notes for the user (e.g. half → float).
