@@ -35,7 +35,9 @@ int exr_strip_rows(int lines_per_block, int width);
 // that changes a few pixels of a 16k probe this costs a file copy instead of a compression.
 // Returns false, having written nothing, when the source does not fit: not a single scanline
 // part of img's size with half or float R, G, B channels, or a patched value does not fit the
-// channel's type. Throws IoError (73/74) when writing fails.
+// channel's type. Throws IoError (73/74) when writing fails. path must be a file of this
+// process's own (an AtomicOutput's temporary): OpenEXR's core library removes it when a write
+// fails (EXR_WRITE_FILE_DIRECTLY).
 bool write_exr_patched(const std::string& path, const std::string& source, const Image& img,
                        const std::vector<int>& changed_rows);
 
