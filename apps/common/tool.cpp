@@ -120,7 +120,7 @@ const std::vector<std::string>& command_line() { return g_args; }
 
 namespace {
 
-// Interrupted (Ctrl-C, make's SIGTERM, a closed terminal): remove the unfinished outputs'
+// Interrupted (Ctrl-C, make's SIGTERM, a closed terminal or pipe): remove the unfinished outputs'
 // temporaries, then die of the same signal, so that make and the shell see what happened.
 void on_fatal_signal(int sig) {
   unlink_pending_outputs();
@@ -129,7 +129,8 @@ void on_fatal_signal(int sig) {
 }
 
 void install_signal_cleanup() {
-  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+  // SIGPIPE too: `probe-convert IN -o - | head` dies of it with its output buffered in $TMPDIR.
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE}) {
     struct sigaction old {};
     // A signal the caller ignores (nohup, a background job's SIGINT) stays ignored.
     if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;

@@ -304,7 +304,7 @@ int main(int argc, char** argv) {
   la->needs(lo);
   lo->needs(la);
   pl->excludes(la)->excludes(lo);
-  app.add_option("--elevation-m", o.elevation_m, "Observer's elevation above sea level (m; default 0)");
+  app.add_option("--elevation-m", o.elevation_m, "Observer's elevation above sea level (m; default: the file's altitude attribute, else 0)");
   app.add_option("--date", o.date, "Local date YYYY-MM-DD (the time of day follows from the sun)");
   app.add_option("--time", o.time, "HH:MM[:SS] local time on --date, or ISO 8601 (Z, offset or local)");
   app.add_option("--tz", o.tz, "IANA time zone (default: the place's)");

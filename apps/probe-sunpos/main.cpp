@@ -261,9 +261,8 @@ class Filter {
     return *it->second;
   }
   static std::string describe(const Place& p) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " (%.5f, %.5f", p.latitude_deg, p.longitude_deg);
-    return place_label(p) + buf + (p.time_zone.empty() ? "" : ", " + p.time_zone) + ")";
+    return place_label(p) + " (" + cli::fixed(p.latitude_deg, 5) + ", " + cli::fixed(p.longitude_deg, 5) +
+           (p.time_zone.empty() ? "" : ", " + p.time_zone) + ")";
   }
 
   const Options& o_;

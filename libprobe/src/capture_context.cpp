@@ -161,9 +161,7 @@ std::vector<ElevationCrossing> crossings_on_day(const UtcInstant& date, const st
     // Why the mean solar day: bare coordinates carry no zone; the 24 hours centred on mean noon
     // hold the whole daylight arc.
     from = instant_from_julian_day(julian_day(day) - site.longitude_deg / 360.0);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3f", site.longitude_deg);
-    how = std::string("the mean solar day at longitude ") + buf;
+    how = "the mean solar day at longitude " + format_fixed(site.longitude_deg, 3);
   }
   if (window) *window = how;
   return times_at_elevation(from, 24.0, site, elevation_deg, /*apparent=*/true);
@@ -191,10 +189,12 @@ int choose_crossing(const std::vector<ElevationCrossing>& crossings, std::option
   return -1;
 }
 
-Site capture_site(const Place& place, std::optional<double> elevation_m, const ImageMeta& meta) {
+Site capture_site(const Place& place, std::optional<double> elevation_m, const ImageMeta& meta,
+                  const std::string& input) {
   Site site;
   site.latitude_deg = place.latitude_deg;
   site.longitude_deg = place.longitude_deg;
+  bool from_file = false;
   if (elevation_m) {
     site.elevation_m = *elevation_m;
   } else if (place.elevation_m) {
@@ -202,10 +202,16 @@ Site capture_site(const Place& place, std::optional<double> elevation_m, const I
   } else if (const auto it = meta.extra.find("altitude"); it != meta.extra.end()) {
     char* end = nullptr;
     const double v = std::strtod(it->second.c_str(), &end);
-    if (end != it->second.c_str() && std::isfinite(v)) site.elevation_m = v;
+    if (end != it->second.c_str() && std::isfinite(v)) {
+      site.elevation_m = v;
+      from_file = true;
+    }
   }
-  if (!(site.elevation_m >= -1000.0 && site.elevation_m <= 100000.0))
-    throw UsageError("--elevation-m must be within -1000…100000 metres (here " + format_fixed(site.elevation_m, 1) + ")");
+  if (!(site.elevation_m >= -1000.0 && site.elevation_m <= 100000.0)) {
+    const std::string range = " is not within -1000…100000 metres";
+    if (from_file) throw DataError(input, "the altitude attribute " + format_sig(site.elevation_m, 6) + " m" + range);
+    throw UsageError("--elevation-m " + format_sig(site.elevation_m, 6) + range);
+  }
   site.pressure_hpa = standard_pressure_hpa(site.elevation_m);
   return site;
 }
@@ -217,7 +223,7 @@ CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, d
   const auto place = resolve_capture_place(o.where, meta, &c.place_how);
   if (!place) throw UsageError("where was the probe taken? give --place NAME or --lat DEG --lon DEG");
   c.place = *place;
-  c.site = capture_site(c.place, o.elevation_m, meta);
+  c.site = capture_site(c.place, o.elevation_m, meta, input);
   c.zone = resolve_time_zone(o.tz, c.place);
 
   // Orientation: --orientation; else, when the time is known, derived from the sun (below); else a

@@ -1,4 +1,5 @@
 #include "exr_core_reader.h"
+#include "exr_core_common.h"
 
 #include "probe/exr_io.h"
 
@@ -24,23 +25,6 @@
 
 namespace probe {
 namespace {
-
-// The core library reports errors through a callback (by default it prints to stderr, which
-// libprobe never does). Each decoding thread keeps the last message for its DataError.
-thread_local std::string t_core_error;
-
-void record_core_error(exr_const_context_t, exr_result_t code, const char* msg) {
-  t_core_error = std::string(exr_get_error_code_as_string(code)) + ": " + (msg ? msg : "");
-}
-
-std::string core_message(exr_result_t rv) {
-  return t_core_error.empty() ? exr_get_default_error_message(rv) : t_core_error;
-}
-
-bool core_disabled_by_env() {
-  const char* v = std::getenv("PROBE_EXR_CORE");
-  return v != nullptr && std::strcmp(v, "0") == 0;
-}
 
 const exr_attr_chlist_entry_t* find_channel(const exr_attr_chlist_t* list, const char* name) {
   for (int i = 0; i < list->num_channels; ++i)
@@ -200,11 +184,11 @@ std::unique_ptr<ExrCoreReader> ExrCoreReader::open(const std::string& path, int 
   // Why: the unpacking below reads EXR's little-endian samples in place.
   return nullptr;
 #endif
-  if (core_disabled_by_env()) return nullptr;
+  if (exr_core::disabled_by_env()) return nullptr;
   // Cheap test first, from the header the C++ path has already read.
   if (meta.compression != "zip" && meta.compression != "zips") return nullptr;
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-  init.error_handler_fn = &record_core_error;
+  init.error_handler_fn = &exr_core::record_error;
   // Why no chunk reconstruction: a damaged offset table should be a DataError, not a scan of
   // the file for blocks that look plausible.
   init.flags = EXR_CONTEXT_FLAG_SILENT_HEADER_PARSE | EXR_CONTEXT_FLAG_DISABLE_CHUNK_RECONSTRUCTION;
@@ -292,7 +276,7 @@ bool ExrCoreReader::configure(const ImageMeta& meta) {
 bool ExrCoreReader::decode_chunk(Worker& wk, int chunk, int n, float* const planes[3]) {
   const int chunk_row = chunk * lines_per_chunk_;  // rows from the top of the data window
   wk.error.clear();
-  t_core_error.clear();
+  exr_core::clear_error();
   auto fail = [&](const std::string& why) {
     wk.error = why;
     wk.error_row = chunk_row;
@@ -300,7 +284,7 @@ bool ExrCoreReader::decode_chunk(Worker& wk, int chunk, int n, float* const plan
   };
   exr_chunk_info_t cinfo;
   exr_result_t rv = exr_read_scanline_chunk_info(ctx_, part_, min_y_ + chunk_row, &cinfo);
-  if (rv != EXR_ERR_SUCCESS) return fail(core_message(rv));
+  if (rv != EXR_ERR_SUCCESS) return fail(exr_core::message(rv));
   const int lines = std::min(lines_per_chunk_, height_ - chunk_row);
   if (cinfo.start_y != min_y_ + chunk_row || cinfo.height != lines || cinfo.width != width_ ||
       cinfo.unpacked_size != line_bytes_ * static_cast<std::size_t>(lines))
@@ -308,7 +292,7 @@ bool ExrCoreReader::decode_chunk(Worker& wk, int chunk, int n, float* const plan
 
   if (!wk.pipe_ready) {
     rv = exr_decoding_initialize(ctx_, part_, &cinfo, &wk.pipe);
-    if (rv != EXR_ERR_SUCCESS) return fail(core_message(rv));
+    if (rv != EXR_ERR_SUCCESS) return fail(exr_core::message(rv));
     wk.ctx = ctx_;
     wk.pipe_ready = true;
     // exr_decoding_choose_default_routines only installs its chunk reader when some channel
@@ -321,16 +305,16 @@ bool ExrCoreReader::decode_chunk(Worker& wk, int chunk, int n, float* const plan
     c.user_pixel_stride = c.bytes_per_element;
     c.user_line_stride = c.bytes_per_element * c.width;
     rv = exr_decoding_choose_default_routines(ctx_, part_, &wk.pipe);
-    if (rv != EXR_ERR_SUCCESS) return fail(core_message(rv));
+    if (rv != EXR_ERR_SUCCESS) return fail(exr_core::message(rv));
     wk.pipe.decompress_fn = &Worker::decompress;
     wk.pipe.unpack_and_convert_fn = nullptr;
     wk.pipe.decoding_user_data = &wk;
   } else {
     rv = exr_decoding_update(ctx_, part_, &cinfo, &wk.pipe);
-    if (rv != EXR_ERR_SUCCESS) return fail(core_message(rv));
+    if (rv != EXR_ERR_SUCCESS) return fail(exr_core::message(rv));
   }
   rv = exr_decoding_run(ctx_, part_, &wk.pipe);
-  if (rv != EXR_ERR_SUCCESS) return fail(wk.error.empty() ? core_message(rv) : wk.error);
+  if (rv != EXR_ERR_SUCCESS) return fail(wk.error.empty() ? exr_core::message(rv) : wk.error);
   if (!wk.pipe.unpacked_buffer) return fail("block decoded to nothing");
 
   const auto* data = static_cast<const std::uint8_t*>(wk.pipe.unpacked_buffer);

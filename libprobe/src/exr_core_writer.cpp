@@ -1,4 +1,5 @@
 #include "exr_core_writer.h"
+#include "exr_core_common.h"
 
 #include "probe/error.h"
 
@@ -39,24 +40,8 @@ namespace {
 //   (+3 %); 6 3.7 s, 23.2 MB (-2 %). Why 4: float's noisy low mantissa bytes need the deeper
 //   match search to stay near OpenEXR's size, and no level is both smaller and faster.
 constexpr int kHalfDeflateLevel = 3;
+constexpr int kMaxThreads = 8;
 constexpr int kFloatDeflateLevel = 4;
-
-// The core library reports errors through a callback (by default it prints to stderr, which
-// libprobe never does); keep the last message for the IoError.
-thread_local std::string t_core_error;
-
-void record_core_error(exr_const_context_t, exr_result_t code, const char* msg) {
-  t_core_error = std::string(exr_get_error_code_as_string(code)) + ": " + (msg ? msg : "");
-}
-
-std::string core_message(exr_result_t rv) {
-  return t_core_error.empty() ? exr_get_default_error_message(rv) : t_core_error;
-}
-
-bool core_disabled_by_env() {
-  const char* v = std::getenv("PROBE_EXR_CORE");
-  return v != nullptr && std::strcmp(v, "0") == 0;
-}
 
 // The channels in the file's order: EXR sorts channel names, so B, G, R (planes 2, 1, 0).
 constexpr int kFilePlanes[3] = {2, 1, 0};
@@ -162,7 +147,8 @@ class ChunkWriter {
   void encode(Encoder& enc, int c, Slot& slot) const;
   void pack_split(int c, std::uint8_t* out) const;
   void pack_raw(int c, std::uint8_t* out) const;
-  void work(Encoder& enc);
+  void work(Encoder& enc);       // never throws: a failure is kept in failure_
+  void work_loop(Encoder& enc);
 
   const std::string& path_;
   const Image& img_;
@@ -289,6 +275,19 @@ void ChunkWriter::encode(Encoder& enc, int c, Slot& slot) const {
 // otherwise claim and compress the next chunk if the window has room, otherwise wait. The
 // window (slots_.size() chunks beyond the last written one) bounds memory.
 void ChunkWriter::work(Encoder& enc) {
+  try {  // nothing may escape: on a helper thread it would be std::terminate
+    work_loop(enc);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);  // work_loop's lock is released by the unwinding
+    if (!failed_) {
+      failed_ = true;
+      failure_ = std::current_exception();
+    }
+    changed_.notify_all();
+  }
+}
+
+void ChunkWriter::work_loop(Encoder& enc) {
   std::unique_lock<std::mutex> lock(mutex_);
   const int window = static_cast<int>(slots_.size());
   while (!failed_ && next_write_ < chunks_) {
@@ -301,7 +300,7 @@ void ChunkWriter::work(Encoder& enc) {
       std::string error;
       for (int c = begin; c < end && error.empty(); ++c) {
         const Slot& s = slots_[c % window];
-        t_core_error.clear();
+        exr_core::clear_error();
         const exr_result_t rv = exr_write_scanline_chunk(ctx_, part_, c * lines_, s.bytes.data(), s.size);
         if (rv != EXR_ERR_SUCCESS)
           error = "writing EXR rows " + std::to_string(c * lines_) + "-" +
@@ -323,7 +322,7 @@ void ChunkWriter::work(Encoder& enc) {
       Slot& slot = slots_[c % window];
       lock.unlock();
       std::exception_ptr error;
-      try {  // an exception must not escape a helper thread (std::terminate)
+      try {  // the slot is marked failed, not left claimed, whatever encode throws
         encode(enc, c, slot);
       } catch (const std::bad_alloc&) {
         error = std::make_exception_ptr(
@@ -349,9 +348,10 @@ void ChunkWriter::run(exr_context_t ctx, int part, int level, int threads,
   ctx_ = ctx;
   part_ = part;
   why_ = std::move(why);
-  threads = std::max(1, std::min(threads, chunks_));
-  // Why this window: two chunks in flight per thread keep every thread busy while one writes;
-  // at 16k float that is ~3 MB a chunk, so ~20 MB in all.
+  // Why at most 8 threads: deflate on 8 cores outruns any disk, and the memory (window and
+  // encoders, ~3 MB a chunk at 16k float) stays bounded on a many-core host.
+  threads = std::max(1, std::min({threads, chunks_, kMaxThreads}));
+  // Why this window: two chunks in flight per thread keep every thread busy while one writes.
   slots_.resize(static_cast<std::size_t>(2 * threads + 2));
   std::vector<std::unique_ptr<Encoder>> encoders;
   for (int t = 0; t < threads; ++t) {
@@ -360,6 +360,7 @@ void ChunkWriter::run(exr_context_t ctx, int part, int level, int threads,
       throw IoError(kExitIo, path_, "cannot allocate a libdeflate compressor");
   }
   std::vector<std::thread> helpers;
+  helpers.reserve(static_cast<std::size_t>(threads));  // then only thread creation can throw
   for (int t = 1; t < threads; ++t) {
     try {
       helpers.emplace_back([this, &encoders, t] { work(*encoders[t]); });
@@ -415,7 +416,7 @@ struct WriteContext {
 void set_attributes(exr_context_t ctx, int part, const ImageMeta& meta, const std::string& path) {
   auto check = [&](exr_result_t rv, const char* what) {
     if (rv != EXR_ERR_SUCCESS)
-      throw IoError(kExitIo, path, std::string("setting EXR attribute ") + what + ": " + core_message(rv));
+      throw IoError(kExitIo, path, std::string("setting EXR attribute ") + what + ": " + exr_core::message(rv));
   };
   if (meta.layout) {
     check(exr_attr_set_string(ctx, part, "probe:layout", meta.layout->c_str()), "probe:layout");
@@ -461,7 +462,7 @@ bool write_exr_core(const std::string& path, const Image& img, bool half,
   // Why: the packing writes the host's float bytes as EXR's little-endian samples.
   return false;
 #endif
-  if (core_disabled_by_env()) return false;
+  if (exr_core::disabled_by_env()) return false;
   if (compression != "zip" && compression != "zips") return false;
   const exr_compression_t ctype = compression == "zip" ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS;
   const int lines = compression == "zip" ? 16 : 1;
@@ -472,18 +473,18 @@ bool write_exr_core(const std::string& path, const Image& img, bool half,
   sink.fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (sink.fd < 0)
     throw IoError(kExitCantCreate, path, std::string("cannot create the EXR file: ") + std::strerror(errno));
-  t_core_error.clear();
+  exr_core::clear_error();
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-  init.error_handler_fn = &record_core_error;
+  init.error_handler_fn = &exr_core::record_error;
   init.user_data = &sink;
   init.write_fn = &FileSink::write;
   WriteContext out;
   // The message of a failed write: errno's when the file said no, else the library's.
-  auto why = [&](exr_result_t r) { return sink.error ? std::string(std::strerror(sink.error)) : core_message(r); };
+  auto why = [&](exr_result_t r) { return sink.error ? std::string(std::strerror(sink.error)) : exr_core::message(r); };
   exr_result_t rv = exr_start_write(&out.ctx, path.c_str(), EXR_WRITE_FILE_DIRECTLY, &init);
   if (rv != EXR_ERR_SUCCESS) {
     out.ctx = nullptr;
-    throw IoError(kExitIo, path, "cannot start the EXR file: " + core_message(rv));
+    throw IoError(kExitIo, path, "cannot start the EXR file: " + exr_core::message(rv));
   }
   auto check = [&](exr_result_t r, const char* what) {
     if (r != EXR_ERR_SUCCESS) throw IoError(kExitIo, path, std::string(what) + ": " + why(r));
@@ -505,7 +506,7 @@ bool write_exr_core(const std::string& path, const Image& img, bool half,
   ChunkWriter writer(path, img, half, lines);
   writer.run(out.ctx, part, level, std::max(1, Imf::globalThreadCount()), why);
 
-  t_core_error.clear();
+  exr_core::clear_error();
   rv = exr_finish(&out.ctx);  // writes the chunk offset table
   out.ctx = nullptr;
   check(rv, "finishing the EXR file");

@@ -14,10 +14,11 @@ namespace probe {
 // Writes img's R, G, B to exactly `path` as a single-part scanline EXR with half (else float)
 // channels and ZIP (16 lines a chunk) or ZIPS (1 line a chunk) compression, with the attributes
 // write_exr's C++ path sets from img.meta. The caller has already decided `half` (write_exr
-// switches to float when a value exceeds 65504). Chunks are compressed on
-// max(1, Imf::globalThreadCount()) threads (set_exr_threads, the tools' --threads) and written
-// in order through a window of 2 × threads + 2 chunks, so memory beyond img stays under ~25 MB
-// (16k float, 2 threads: 3 MB a chunk) whatever the image's height.
+// switches to float when a value exceeds 65504). Chunks are compressed on T =
+// min(8, max(1, Imf::globalThreadCount())) threads (set_exr_threads, the tools' --threads) and
+// written in order through a window of 2T + 2 chunks, so memory beyond img is about 3T + 2
+// chunks whatever the image's height: ~25 MB at 2 threads, ~80 MB at 8 (16k float: 3 MB a
+// chunk).
 // Returns false, having done nothing, when this path does not apply: PROBE_EXR_CORE is "0",
 // compression is neither "zip" nor "zips", or the host is not little-endian.
 // Throws IoError(kExitCantCreate) when the file cannot be created, IoError(kExitIo) when

@@ -50,6 +50,31 @@ mode_t process_umask() {
   return mask;
 }
 
+// The temporaries this process may leave behind (AtomicOutputs' and the copy of standard
+// input), for unlink_pending_outputs(): lock-free slots holding strdup'ed paths, so that a signal
+// handler on any thread may read them at any moment. A path is never freed once tracked (a
+// handler may hold it while it is untracked; a few bytes per output, for the process's life), so
+// the handler can only ever unlink a name this process made.
+constexpr int kPendingSlots = 32;
+std::atomic<char*> g_pending[kPendingSlots];
+
+void track_pending(const std::string& path) {
+  char* copy = ::strdup(path.c_str());
+  if (!copy) return;
+  for (auto& slot : g_pending) {
+    char* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, copy)) return;
+  }
+  std::free(copy);  // all slots taken: this one is not cleaned up on a signal
+}
+
+void untrack_pending(const std::string& path) {
+  for (auto& slot : g_pending) {
+    char* p = slot.load();
+    if (p && path == p && slot.compare_exchange_strong(p, nullptr)) return;  // p leaks: see above
+  }
+}
+
 // Copies standard input into a new temporary file; returns its path.
 std::string copy_stdin() {
   const char* dir = std::getenv("TMPDIR");
@@ -58,6 +83,7 @@ std::string copy_stdin() {
   name.push_back('\0');
   const int fd = mkstemp(name.data());
   if (fd < 0) throw IoError(kExitIo, "-", std::string("cannot buffer standard input: ") + strerror(errno));
+  track_pending(name.data());
   std::vector<char> buf(1 << 20);
   for (;;) {
     const ssize_t got = ::read(STDIN_FILENO, buf.data(), buf.size());
@@ -67,12 +93,14 @@ std::string copy_stdin() {
       const int err = errno;
       ::close(fd);
       ::unlink(name.data());
+      untrack_pending(name.data());
       throw IoError(kExitIo, "-", std::string("reading standard input: ") + strerror(err));
     }
     if (::write(fd, buf.data(), static_cast<std::size_t>(got)) != got) {
       const int err = errno;
       ::close(fd);
       ::unlink(name.data());
+      untrack_pending(name.data());
       throw IoError(kExitIo, "-", std::string("buffering standard input: ") + strerror(err));
     }
   }
@@ -125,7 +153,10 @@ CheckedSource::CheckedSource(std::unique_ptr<RowSource> inner, std::string path,
 
 CheckedSource::~CheckedSource() {
   inner_.reset();
-  if (!stdin_copy_.empty()) ::unlink(stdin_copy_.c_str());
+  if (!stdin_copy_.empty()) {
+    ::unlink(stdin_copy_.c_str());
+    untrack_pending(stdin_copy_);
+  }
 }
 
 namespace {
@@ -201,6 +232,7 @@ std::unique_ptr<CheckedSource> open_image(const std::string& path, const ReadOpt
       return src;
     } catch (...) {
       ::unlink(copy.c_str());
+      untrack_pending(copy);
       throw;
     }
   }
@@ -234,35 +266,6 @@ bool same_file(const std::string& a, const std::string& b) {
   if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
-
-namespace {
-
-// The temporaries of live AtomicOutputs, for unlink_pending_outputs(): lock-free slots holding
-// strdup'ed paths, so that a signal handler may read them at any moment.
-constexpr int kPendingSlots = 32;
-std::atomic<char*> g_pending[kPendingSlots];
-
-void track_pending(const std::string& path) {
-  char* copy = ::strdup(path.c_str());
-  if (!copy) return;
-  for (auto& slot : g_pending) {
-    char* expected = nullptr;
-    if (slot.compare_exchange_strong(expected, copy)) return;
-  }
-  std::free(copy);  // all slots taken: this one is not cleaned up on a signal
-}
-
-void untrack_pending(const std::string& path) {
-  for (auto& slot : g_pending) {
-    char* p = slot.load();
-    if (p && path == p && slot.compare_exchange_strong(p, nullptr)) {
-      std::free(p);
-      return;
-    }
-  }
-}
-
-}  // namespace
 
 void unlink_pending_outputs() noexcept {
   for (auto& slot : g_pending)

@@ -94,3 +94,8 @@ cli_test(convert.preview-refuses-colorspace-out RC 64 CMD "${C} ${SAMPLE} --colo
 # The readable summary: illuminance in and out and their signed change in per cent.
 cli_test(convert.text-summary RC 0 CMD "${C} ${SAMPLE} --to cube-vcross -o x.exr"
   STDOUT "\n  horizontal illuminance [0-9.e+]+ lx in, [0-9.e+]+ lx out \\([-+][0-9.e+-]+ %\\)\n  nits per unit ")
+# -o - into a pipe closed early (| head): the tool dies of SIGPIPE and leaves no copy of its
+# output in $TMPDIR.
+cli_test(convert.stdout-closed-pipe RC 0
+  CMD "TMPDIR=. ${C} ${SAMPLE} --to cube-vcross -o - | head -c 100 > /dev/null"
+  CHECK "${NO_LEFTOVERS}")

@@ -116,6 +116,10 @@ foreach(sig TERM:143 HUP:129)
   list(GET pair 0 name)
   list(GET pair 1 code)
   cli_test(render.interrupted-${name} RC 0 SETUP "${RS_SKY}"
-    CMD "sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupted.sh ${name} ok.exr ${RS} in-sky.exr -o ok.exr --width 64 --height 64 --spp 1000000 -q"
+    CMD "sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupted.sh ${name} '^\\.ok\\.exr\\.' ${RS} in-sky.exr -o ok.exr --width 64 --height 64 --spp 1000000 -q"
     STDOUT "^status ${code}\nnothing left\n$" STDERR "^(Terminated|Hangup)?\n*$")
 endforeach()
+# Reading standard input when interrupted: the buffered copy ($TMPDIR/probe-stdin.*) goes too.
+cli_test(render.interrupted-stdin RC 0 SETUP "${RS_SKY}"
+  CMD "STDIN_FILE=in-sky.exr TMPDIR=. sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupted.sh TERM '^probe-stdin' ${RS} - -o ok.exr -q"
+  STDOUT "^status 143\nnothing left\n$" STDERR "^(Terminated)?\n*$")

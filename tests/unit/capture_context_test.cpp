@@ -250,7 +250,10 @@ TEST(CaptureContext, TheSiteTakesTheElevationAndItsStandardPressure) {
   EXPECT_EQ(capture_site(p, 10.0, meta).elevation_m, 10.0);           // the option first
   p.elevation_m = 1829.0;
   EXPECT_EQ(capture_site(p, std::nullopt, meta).elevation_m, 1829.0);  // then the place's
-  EXPECT_THROW(capture_site(p, 200000.0), UsageError);
+  EXPECT_THROW(capture_site(p, 200000.0), UsageError);  // the option's
+  p.elevation_m.reset();
+  meta.extra["altitude"] = "250000";
+  EXPECT_THROW(capture_site(p, std::nullopt, meta, "x.exr"), DataError);  // the file's: bad data
 }
 
 }  // namespace

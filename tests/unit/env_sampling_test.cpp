@@ -253,7 +253,11 @@ TEST(EnvSampling, BrightThresholdSplitsASunOnly) {
     EXPECT_LT(t, 1e5);
     EnvSampler s(img, layout, kW, t);
     EXPECT_EQ(s.parts(), 2);
-    EXPECT_NEAR(s.part_total(0), 4 * kPi - s.part_total(1) / 1e5, 1e-3);  // the sky, every pixel of it
+    // The sky, every pixel of it: part 0 holds L = 1 over the sphere less the sun's pixels, whose
+    // solid angle is part 1's total / 1e5. 1e-3 of 4π: the pixels' solid angles summed in
+    // floating point (~1e-12) are far inside it; a sun pixel left in part 0 would add 1e5 × Ω,
+    // ≥ 0.4 at these sizes, far outside.
+    EXPECT_NEAR(s.part_total(0), 4 * kPi - s.part_total(1) / 1e5, 1e-3);
     EXPECT_GE(sun_pixels, 1);
   }
   const Layout layout(LayoutKind::kLatLong, 256, 128);

@@ -5,6 +5,7 @@
 
 #include "probe/error.h"
 #include "probe/exr_io.h"
+#include "env_guard.h"
 #include "test_dir.h"
 
 #include <ImfChannelList.h>
@@ -38,27 +39,7 @@
 namespace probe {
 namespace {
 
-// Sets PROBE_EXR_CORE for one scope (tests run one at a time in a process).
-class EnvGuard {
- public:
-  explicit EnvGuard(const char* value) {
-    if (const char* old = std::getenv("PROBE_EXR_CORE")) old_ = old, had_ = true;
-    if (value)
-      ::setenv("PROBE_EXR_CORE", value, 1);
-    else
-      ::unsetenv("PROBE_EXR_CORE");
-  }
-  ~EnvGuard() {
-    if (had_)
-      ::setenv("PROBE_EXR_CORE", old_.c_str(), 1);
-    else
-      ::unsetenv("PROBE_EXR_CORE");
-  }
-
- private:
-  std::string old_;
-  bool had_ = false;
-};
+using probe::testing::EnvGuard;
 
 // Three threads, so the compress-ahead window and the in-order hand-off are what is tested.
 class ExrCoreWriterTest : public probe::testing::TempDirTest {

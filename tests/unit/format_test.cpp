@@ -17,6 +17,8 @@ TEST(Format, FixedNeverPrintsMinusZero) {
   EXPECT_EQ(format_fixed(-0.0004, 3), "0.000");  // rounds to zero: no sign
   EXPECT_EQ(format_fixed(-0.0006, 3), "-0.001");
   EXPECT_EQ(format_fixed(12.5, 0), "12");  // printf rounds half to even
+  EXPECT_EQ(format_fixed(1e80, 1).size(), 83u);   // 81 digits, ".0": no fixed buffer cuts it
+  EXPECT_EQ(format_fixed(-1e80, 0).substr(0, 2), "-1");
 }
 
 TEST(Format, SignificantDigitsAndRounding) {

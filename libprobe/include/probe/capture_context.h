@@ -33,9 +33,10 @@ std::string resolve_time_zone(const std::optional<std::string>& tz, const Place&
 
 // The observer at a place: its coordinates, the elevation given (else the place's, else the
 // file's altitude attribute, else 0) and the ICAO standard atmosphere's pressure there (ISO 2533;
-// refraction needs one, and probe-sunpos makes the same choice). UsageError (naming
-// --elevation-m) outside -1000…100000 m.
-Site capture_site(const Place& place, std::optional<double> elevation_m, const ImageMeta& meta = ImageMeta{});
+// refraction needs one, and probe-sunpos makes the same choice). Outside -1000…100000 m: a
+// UsageError naming --elevation-m, or a DataError naming input when the file's attribute said so.
+Site capture_site(const Place& place, std::optional<double> elevation_m, const ImageMeta& meta = ImageMeta{},
+                  const std::string& input = "");
 
 // The local day's instants at which the sun's apparent elevation is elevation_deg: the day of
 // `date` (its calendar fields; the time is ignored) in the IANA `zone`, or without a zone the 24

@@ -77,8 +77,8 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
-// Removes the temporaries of every AtomicOutput not yet committed or destroyed (up to 32 at a
-// time are tracked). Async-signal-safe: for a tool's SIGINT/SIGTERM handler, so that an
+// Removes the temporaries of every AtomicOutput not yet committed or destroyed, and the copy
+// of standard input an open image holds (up to 32 at a time are tracked). Async-signal-safe: for a tool's SIGINT/SIGTERM handler, so that an
 // interrupted run leaves neither its target nor a hidden temporary behind.
 void unlink_pending_outputs() noexcept;
 
