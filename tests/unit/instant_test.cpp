@@ -3,6 +3,8 @@
 #include "probe/error.h"
 #include "probe/instant.h"
 
+#include "utc_at.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,16 +15,7 @@ namespace {
 
 using probe::UtcInstant;
 
-UtcInstant at(int y, int mo, int d, int h = 0, int mi = 0, double s = 0.0) {
-  UtcInstant t;
-  t.year = y;
-  t.month = mo;
-  t.day = d;
-  t.hour = h;
-  t.minute = mi;
-  t.second = s;
-  return t;
-}
+using probe::testing::at;
 
 // Julian days quoted in J. Meeus, Astronomical Algorithms (2nd ed.), ch. 7 (Gregorian dates), the
 // J2000 epoch, the Unix epoch, and the Rata Die epoch (proleptic Gregorian 0001-01-01).
@@ -130,13 +123,9 @@ TEST(Instant, RejectsInvalidFields) {
 
 // Day of the year of the UTC date (1 = 1 January), leap years included.
 TEST(Instant, DayOfYear) {
-  probe::UtcInstant t;
-  t.year = 2005, t.month = 10, t.day = 5, t.hour = 23;
-  EXPECT_EQ(probe::day_of_year(t), 278);  // 31+28+31+30+31+30+31+31+30 + 5
-  t.year = 2024, t.month = 12, t.day = 31;
-  EXPECT_EQ(probe::day_of_year(t), 366);
-  t.month = 1, t.day = 1, t.hour = 0;
-  EXPECT_EQ(probe::day_of_year(t), 1);
+  EXPECT_EQ(probe::day_of_year(at(2005, 10, 5, 23)), 278);  // 31+28+31+30+31+30+31+31+30 + 5
+  EXPECT_EQ(probe::day_of_year(at(2024, 12, 31, 23)), 366);
+  EXPECT_EQ(probe::day_of_year(at(2024, 1, 1)), 1);
 }
 
 }  // namespace

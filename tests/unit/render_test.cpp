@@ -92,36 +92,28 @@ TEST(Render, FurnaceLambertianSphereIsAlbedoTimesRadiance) {
   const Image env = uniform_map(layout, 2.0f);
   // Depth 1 (direct light only) too: a convex sphere sees only the map, so one vertex, its light
   // samples and its BSDF sample to the map must already give ρ·L (both MIS strategies).
-  for (int depth : {1, 5})
-  for (SamplingMode mode : {SamplingMode::kMis, SamplingMode::kBsdf}) {
-    RenderSettings s = small(48);
-    s.spp = 256;
-    s.ground = false;
-    s.albedo = 0.5;
-    s.max_depth = depth;
-    s.sampling = mode;
-    const Image img = Scene(env, layout, kW, {}, s).render();
-    double sum = 0, sum2 = 0;
-    int n = 0;
-    for (int y = 0; y < s.height; ++y)
-      for (int x = 0; x < s.width; ++x) {
-        if (!pixel_on_sphere(s, x, y)) continue;
-        const double v = img.at(1, x, y);
-        sum += v;
-        sum2 += v * v;
-        ++n;
-      }
-    ASSERT_GT(n, 500);
-    const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
-    // ρ·L = 1. The pixels are independent estimates: their mean within 5 standard errors and at
-    // most the 0.5 %; each pixel within 6 sd of the pixel spread.
-    EXPECT_NEAR(mean, 1.0, std::min(5e-3, 5 * sd / std::sqrt(n))) << "sd " << sd;
-    EXPECT_LT(sd, 0.05);  // 256 spp: a few % per pixel
-    for (int y = 0; y < s.height; ++y)
-      for (int x = 0; x < s.width; ++x)
-        if (pixel_on_sphere(s, x, y)) EXPECT_NEAR(img.at(1, x, y), 1.0, 6 * sd + 1e-6) << x << "," << y;
-    // Background: the map itself.
-    EXPECT_FLOAT_EQ(img.at(0, 0, 0), 2.0f);
+  for (int depth : {1, 5}) {
+    for (SamplingMode mode : {SamplingMode::kMis, SamplingMode::kBsdf}) {
+      RenderSettings s = small(48);
+      s.spp = 256;
+      s.ground = false;
+      s.albedo = 0.5;
+      s.max_depth = depth;
+      s.sampling = mode;
+      const Image img = Scene(env, layout, kW, {}, s).render();
+      const SphereMean sm = sphere_mean(img, s);
+      ASSERT_GT(sm.n, 500);
+      const double sd = sm.se * std::sqrt(sm.n);  // the pixels' spread
+      // ρ·L = 1. The pixels are independent estimates: their mean within 5 standard errors and
+      // at most the 0.5 %; each pixel within 6 sd of the pixel spread.
+      EXPECT_NEAR(sm.mean, 1.0, std::min(5e-3, 5 * sm.se)) << "sd " << sd;
+      EXPECT_LT(sd, 0.05);  // 256 spp: a few % per pixel
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x)
+          if (pixel_on_sphere(s, x, y)) EXPECT_NEAR(img.at(1, x, y), 1.0, 6 * sd + 1e-6) << x << "," << y;
+      // Background: the map itself.
+      EXPECT_FLOAT_EQ(img.at(0, 0, 0), 2.0f);
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 #include "probe/error.h"
 #include "probe/solar_position.h"
 #include "reference_tsv.h"
+#include "utc_at.h"
 
 #include <gtest/gtest.h>
 
@@ -24,16 +25,7 @@ using probe::UtcInstant;
 constexpr double kPi = 3.14159265358979323846;
 double rad(double d) { return d * kPi / 180.0; }
 
-UtcInstant at(int y, int mo, int d, int h = 0, int mi = 0, double s = 0.0) {
-  UtcInstant t;
-  t.year = y;
-  t.month = mo;
-  t.day = d;
-  t.hour = h;
-  t.minute = mi;
-  t.second = s;
-  return t;
-}
+using probe::testing::at;
 
 // Great-circle angle (degrees) between two (zenith, azimuth) directions.
 double separation_deg(double z1, double a1, double z2, double a2) {
