@@ -139,6 +139,7 @@ int run_extract(Options& o) {
   details["source"] = o.input;
   details["sources_found"] = res.regions_found;
   details["lights"] = res.sources.size();
+  details["sources_policy"] = e.sources == SourcePolicy::kAll ? "all" : "compact";
   details["sky_horizontal_lux_before"] = round6(res.sky_horizontal_lux_before);
   if (res.sun_sky_ratio > 0.0) details["sun_sky_ratio"] = round6(res.sun_sky_ratio);
   doc.append_history("probe-sun-extract", cli::command_line(), details);
@@ -284,6 +285,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--min-illuminance-lux", e.min_illuminance_lux,
                  "Leave sources weaker than this (normal illuminance, lx) in the map")
+      ->capture_default_str();
+  app.add_flag_callback("--all-sources", [&e] { e.sources = SourcePolicy::kAll; },
+                        "Every source found becomes a light (the paper's method), not only the sun and compact, strong ones");
+  app.add_option("--min-share", e.min_share,
+                 "Leave compact sources other than the sun in the map below this fraction of the cut sky's horizontal illuminance")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_flag("--lower-hemisphere", e.lower_hemisphere, "Also extract sources below the horizon");
   app.add_option("--plateau-pixels", o.plateau_pixels,

@@ -1,5 +1,6 @@
 // Extraction, stage 3: the fill, the lights, their kinds, and the whole job (extract.h).
 #include "probe/extract.h"
+#include "probe/daylight.h"
 #include "probe/format.h"
 
 #include "extract_internal.h"
@@ -40,6 +41,41 @@ constexpr double kSunBlueMax = 1.25;       // b/r and g/r of the removed light: 
 constexpr double kSunContrastMin = 100.0;  // peak / segment sky level: a camera sees the sun ≥ 100× its sky
 constexpr double kSunProminenceMin = 0.03; // normal illuminance / cut sky's horizontal illuminance
 constexpr double kSunDominance = 3.0;      // × the next source's illuminance
+// SourcePolicy::kCompact: the widest source other than the sun that becomes a light. Why 1°
+// (or two pixels of a coarse map): lamps and the sun measure 0.3–0.8° on the shared probes' 1k
+// maps, the windows of a hall and a stage's softboxes 0.9–1.8°; a light's penumbra and its
+// cosine error grow with the source's size, and map sampling renders a window as well.
+constexpr double kLightSpreadMaxDeg = 1.0;
+
+// A sun that gives at least this fraction of the clear sky's direct normal illuminance at its
+// elevation was captured, whatever its flat top says (a disc rendered or calibrated uniform). Why
+// one half: probe-compensate calls a sun under-estimated below half its model's ratio, so a sun
+// above half the clear-sky sun is one nothing would raise; a camera's clip keeps a few per cent.
+constexpr double kCapturedSunFraction = 0.5;
+
+// Whether a source holding the file's largest channel value is clipped, and why (extract.h).
+bool clipped_in_capture(const Light& l, const DefectReport& d, std::string* why) {
+  if (d.at_half_ceiling > 0) {
+    *why = "at the half-float ceiling 65504 (clipped in storage)";
+    return true;
+  }
+  const std::string plateau = d.plateau ? std::to_string(d.near_max_pixels) + " neutral pixels at the file's maximum " +
+                                              format_sig(d.max_channel)
+                                        : "a neutral peak at the file's maximum " + format_sig(d.max_channel);
+  if (l.elevation_deg > 0.0) {
+    DaylightOptions day;
+    day.air_mass = AirMassModel::kKastenYoung1989;
+    const double clear = ies_direct_normal_lux(IesSky::kClear, std::min(l.elevation_deg, 90.0) * kDeg, day);
+    if (l.illuminance_lux >= kCapturedSunFraction * clear) {
+      *why = plateau + ", but " + format_sig(l.illuminance_lux) + " lx is at least " +
+             format_fixed(kCapturedSunFraction, 1) + " × the clear-sky sun's " + format_sig(clear) + " lx at " +
+             format_fixed(l.elevation_deg, 1) + "°: captured, not clipped";
+      return false;
+    }
+  }
+  *why = plateau + " (clipped in the capture)";
+  return true;
+}
 
 struct RingSample {
   Vec3 d;
@@ -64,6 +100,7 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
   const double pixel_rad = std::sqrt(4.0 * kPi / (static_cast<double>(map.width) * map.height));
   const double eps2 = 0.25 * pixel_rad * pixel_rad;
   const double clip_level = defects.max_channel - half_step(defects.max_channel);
+  const float plateau = plateau_level_units(defects);
   auto value = [&](std::int64_t p) -> std::array<float, 3> {
     if (!img) return {map.y[p], map.y[p], map.y[p]};
     return {img->plane(0)[p], img->plane(1)[p], img->plane(2)[p]};
@@ -150,7 +187,7 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
         const auto orig = value(p);
         const auto fill = fill_at(d, samples, level);
         const double lo = luminance({orig[0], orig[1], orig[2]}), lf = luminance(fill);
-        if (p == peak || lo >= kShrink * lf) keep.push_back(p);
+        if (p == peak || lo >= kShrink * lf || (r.plateau && map.y[p] >= plateau)) keep.push_back(p);
       }
       if (keep.size() == pixels.size()) break;
       std::unordered_set<std::int64_t> kept(keep.begin(), keep.end());
@@ -232,6 +269,11 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
     l.pixels = static_cast<int>(pixels.size());
     l.peak_nits = map.y[static_cast<std::int64_t>(r.peak_y) * width + r.peak_x] * k;
     l.saturated = defects.clipped() && max_channel >= clip_level;
+    if (l.saturated) {
+      std::string why;
+      l.saturated = clipped_in_capture(l, defects, &why);
+      l.extra["saturation"] = why;
+    }
     double spread2 = 0.0;
     for (std::size_t n = 0; n < dirs.size(); ++n) {
       const double a = std::atan2(dirs[n].cross(l.direction).length(), dirs[n].dot(l.direction));
@@ -245,7 +287,8 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
   return out;
 }
 
-void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux, const ExtractOptions& o) {
+void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux, double total_horizontal_lux,
+                      const ExtractOptions& o) {
   auto& s = *sources;
   std::stable_sort(s.begin(), s.end(), [](const CutSource& a, const CutSource& b) {
     return a.light.illuminance_lux > b.light.illuminance_lux;
@@ -255,7 +298,6 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
                            return !(c.light.illuminance_lux > 0.0) || c.light.illuminance_lux < o.min_illuminance_lux;
                          }),
           s.end());
-  if (static_cast<int>(s.size()) > o.max_lights) s.resize(std::max(0, o.max_lights));
 
   // A source bordering one of a third of its strength or more is a piece of a larger bright
   // area (sky through a roof, a window) that the radius split; the sun's own glare beyond R
@@ -268,6 +310,9 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     return false;
   };
   auto compact = [&](const CutSource& c) { return c.spread_deg <= kSunSpreadMaxDeg && !part_of_area(c); };
+  auto share = [&](const CutSource& c) {
+    return sky_horizontal_lux > 0.0 ? c.light.illuminance_lux / sky_horizontal_lux : INFINITY;
+  };
   // The candidate: the strongest compact source above the horizon. If it fails a test there is
   // no sun: the sun, when a probe shows it, is that source.
   int sun = -1;
@@ -281,7 +326,7 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     for (std::size_t m = 0; m < s.size(); ++m)
       if (m != n) next = std::max(next, s[m].light.illuminance_lux);
     const double dominance = next > 0.0 ? c.light.illuminance_lux / next : INFINITY;
-    const double prominence = sky_horizontal_lux > 0.0 ? c.light.illuminance_lux / sky_horizontal_lux : INFINITY;
+    const double prominence = share(c);
     const std::string what = "the strongest compact source above the horizon ";
     if (blue > kSunBlueMax || green > kSunBlueMax)
       refused = what + "is not neutral or warm (b/r " + format_fixed(blue, 2) + ", g/r " + format_fixed(green, 2) + " > " +
@@ -306,6 +351,7 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     }
     break;
   }
+  std::vector<char> keep(s.size(), 1);
   for (std::size_t n = 0; n < s.size(); ++n) {
     CutSource& c = s[n];
     c.light.extra["spread_deg"] = c.spread_deg;
@@ -313,15 +359,28 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     c.light.extra["segment_level_nits"] = c.segment_level_nits;
     if (static_cast<int>(n) == sun) continue;
     c.light.kind = "bright-source";
+    const bool area = part_of_area(c), wide = c.spread_deg > kSunSpreadMaxDeg;
+    const double pixel_deg = c.light.pixels > 0 ? std::sqrt(c.light.solid_angle_sr / c.light.pixels) / kDeg : 0.0;
+    const bool lamp_sized = c.spread_deg <= std::max(kLightSpreadMaxDeg, 2.0 * pixel_deg);
     std::string why;
     if (c.light.elevation_deg <= 0.0) why = "below the horizon";
-    else if (part_of_area(c)) why = "part of a larger bright area (borders a source of similar strength)";
-    else if (c.spread_deg > kSunSpreadMaxDeg)
+    else if (area) why = "part of a larger bright area (borders a source of similar strength)";
+    else if (wide)
       why = "not compact (spread " + format_fixed(c.spread_deg, 2) + "° > " + format_fixed(kSunSpreadMaxDeg, 1) + "°)";
     else if (sun >= 0) why = "weaker than the sun";
     else why = refused;
     c.light.extra["kind_reason"] = why;
+    // The compact rule: a light costs the renderer a shadow ray at every vertex, and an area
+    // is not at infinity in one direction; the map's importance sampling renders extended and
+    // weak sources as well from the map.
+    const double total_share = total_horizontal_lux > 0.0 ? c.light.illuminance_lux / total_horizontal_lux : INFINITY;
+    if (o.sources == SourcePolicy::kCompact && (area || !lamp_sized || total_share < o.min_share)) keep[n] = 0;
   }
+  std::vector<CutSource> kept;
+  kept.reserve(s.size());
+  for (std::size_t n = 0; n < s.size(); ++n)
+    if (keep[n] && static_cast<int>(kept.size()) < o.max_lights) kept.push_back(std::move(s[n]));
+  s.swap(kept);
 }
 
 void apply_cut(const std::vector<CutSource>& sources, Image* img) {
@@ -341,7 +400,7 @@ ExtractResult finish(const LuminanceMap& map, const Image* img, const Layout& la
                      const ExtractOptions& o) {
   ExtractResult res;
   res.segments = segment_coefficients(map, layout, o);
-  const auto regions = find_sources(map, layout, res.segments, o);
+  const auto regions = find_sources(map, layout, res.segments, defects, o);
   res.regions_found = static_cast<int>(regions.size());
   res.sources = cut_sources(map, img, layout, weights, regions, res.segments, defects, o);
   res.sky_horizontal_lux_before = map.up_units * o.nits_per_unit;
@@ -349,7 +408,7 @@ ExtractResult finish(const LuminanceMap& map, const Image* img, const Layout& la
   // subset, and the difference is the weak ones).
   double removed_all = 0.0;
   for (const auto& c : res.sources) removed_all += c.removed_up_sr;
-  classify_sources(&res.sources, (map.up_units - removed_all) * o.nits_per_unit, o);
+  classify_sources(&res.sources, (map.up_units - removed_all) * o.nits_per_unit, map.up_units * o.nits_per_unit, o);
   double removed_up = 0.0;
   for (const auto& c : res.sources) {
     removed_up += c.removed_up_sr;

@@ -21,9 +21,23 @@ constexpr std::size_t kMaxRegions = 4096;
 
 }  // namespace
 
+float plateau_level_units(const DefectReport& defects) {
+  if (!(defects.plateau || defects.at_half_ceiling > 0) || !(defects.max_channel > 0.0)) return INFINITY;
+  // Why the extra half step: a neutral pixel's luminance is its channel value times the weights'
+  // sum, 1 to rounding; one more half-float step keeps every pixel of the plateau and nothing
+  // that stands a step below it.
+  const double clip = defects.max_channel - half_step(defects.max_channel);
+  return static_cast<float>(clip - half_step(clip));
+}
+
 std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& layout,
-                                       const std::vector<Segment>& segments, const ExtractOptions& o) {
+                                       const std::vector<Segment>& segments, const DefectReport& defects,
+                                       const ExtractOptions& o) {
   const double k = o.nits_per_unit;
+  // A clipped plateau (a neutral area at the file's maximum) marks a source however little it
+  // stands above its sky: the camera kept only its clip level, which may be a few times the
+  // circumsolar sky. Its pixels are peaks in the upper hemisphere whatever T_peak says.
+  const float plateau = plateau_level_units(defects);
   std::array<float, kSegments> peak_units{}, min_units{};
   std::array<double, kSegments> cos_radius{};
   for (int s = 0; s < kSegments; ++s) {
@@ -43,7 +57,10 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
       const std::size_t off = static_cast<std::size_t>(j) * map.width;
       for (int i = 0; i < map.width; ++i) {
         const int s = map.seg[off + i];
-        if (s != kMasked && map.y[off + i] > peak_units[s]) local.emplace_back(map.y[off + i], off + i);
+        if (s == kMasked) continue;
+        const float y = map.y[off + i];
+        if (y > peak_units[s] || (y >= plateau && (s < kSegments / 2 || o.lower_hemisphere)))
+          local.emplace_back(y, off + i);
       }
     }
     std::lock_guard<std::mutex> lock(mutex);
@@ -64,7 +81,11 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
     r.peak_y = static_cast<int>(p / map.width);
     r.segment = map.seg[p];
     const bool upper = r.segment < kSegments / 2;
-    const float floor_units = min_units[r.segment];
+    r.plateau = value >= plateau;
+    // Why 1/1.5 of the clip level for a plateau: the pixels the disc covers in part (its rim, the
+    // lens's bloom) lie between the sky and the clip; the cut's shrink (kShrink in
+    // extract_cut.cpp) then gives back to the map whatever does not stand out of the ring.
+    const float floor_units = r.plateau ? std::min(min_units[r.segment], plateau / 1.5f) : min_units[r.segment];
     const double cos_r = cos_radius[r.segment];
     Vec3 peak_dir;
     layout.pixel_direction(r.peak_x, r.peak_y, &peak_dir);

@@ -114,16 +114,16 @@ cli_test(compensate.auto-refuses-a-lamp RC 0
   STDOUT "light 1: sun,.*\n    yes  under-estimated: .*\n  refused: light 1 is not the sun \\(daylight: sky 300 lx horizontal < 1000 lx \\(file-probe:nitsPerUnit\\): not a daylight sky, a lamp-lit room\\)\n$"
   CHECK "test $(${LSUN} normal ok.json) = $(${LSUN} normal in.l.json)")
 # The interior probes: their lights are bright sources (too blue, parts of larger areas), so
-# there is no sun; force says so and stops.
+# there is no sun; force says so and stops. --all-sources: every source a light, as the paper's.
 foreach(n studio_small_03_1k st_fagans_interior_1k)
   set(p ${SHARED}/probes/${n}.hdr)
   if(EXISTS ${p})
     cli_test(compensate.interior-${n} RC 0
-      CMD "probe-sun-extract -q ${p} -o in.cut.exr --lights-out in.l.json > /dev/null && ${X} in.cut.exr --lights in.l.json --lights-out ok.json"
+      CMD "probe-sun-extract -q --all-sources ${p} -o in.cut.exr --lights-out in.l.json > /dev/null && ${X} in.cut.exr --lights in.l.json --lights-out ok.json"
       STDOUT "\n  no-sun: no light of kind sun among [0-9]+ \\(light 1: [^\n]+\\): nothing to compensate\n$"
       CHECK "grep -q '\"decision\": \"no-sun\"' ok.json")
     cli_test(compensate.interior-force-${n} RC 65
-      CMD "probe-sun-extract -q ${p} -o in.cut.exr --lights-out in.l.json > /dev/null && ${X} in.cut.exr --lights in.l.json --mode force"
+      CMD "probe-sun-extract -q --all-sources ${p} -o in.cut.exr --lights-out in.l.json > /dev/null && ${X} in.cut.exr --lights in.l.json --mode force"
       STDERR "\"in.l.json\": --mode force: no light of kind sun among [0-9]+ .*name the light to compensate with --light N")
   endif()
 endforeach()

@@ -711,6 +711,7 @@ TEST(Extract, RadiusOverrideSplitsALargeSource) {
     add_disk(s.layout, lamp, 1.0 * kDeg, warm_rgb_sr(20000.0), &s.img);
     const auto original = six_normals(s.img, s.layout);
     ExtractOptions o;
+    o.sources = SourcePolicy::kAll;  // the pieces border each other: the compact rule keeps none
     if (fixed) o.radius_deg = 0.75;
     const ExtractResult r = extract(&s, o);
     if (!fixed) {

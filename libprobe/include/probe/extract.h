@@ -46,6 +46,14 @@
 
 namespace probe {
 
+// Which found sources become lights (classify_sources).
+enum class SourcePolicy {
+  kCompact,  // the sun, and lamp-sized sources (spread ≤ 1° or two pixels, not part of a larger
+             // bright area) that give ≥ min_share of the cut sky's horizontal illuminance; the
+             // rest (windows, clouds, glare, specks) stay in the map
+  kAll,      // every source found (the paper's method), up to max_lights
+};
+
 struct ExtractOptions {
   double peak_factor = 20.0;
   double min_factor = 4.0;
@@ -56,6 +64,10 @@ struct ExtractOptions {
   double radius_max_deg = 6.0;       // Rmax
   int max_lights = 16;               // the strongest N become lights; the rest stay in the map
   double min_illuminance_lux = 0.0;  // weaker sources stay in the map
+  SourcePolicy sources = SourcePolicy::kCompact;
+  // kCompact: a source other than the sun becomes a light when its normal illuminance is at least
+  // this fraction of the map's horizontal illuminance (before the cut).
+  double min_share = 0.02;
   bool lower_hemisphere = false;     // also look for sources below the horizon
   double nits_per_unit = 179.0;
   int threads = 0;
@@ -106,12 +118,20 @@ std::vector<Segment> segment_coefficients(const LuminanceMap& map, const Layout&
 struct SourceRegion {
   int peak_x = 0, peak_y = 0;
   int segment = 0;
+  bool plateau = false;              // seeded by a clipping plateau (plateau_level_units)
   std::vector<std::int64_t> pixels;  // j · width + i
 };
 
-// The sources in decreasing peak luminance (at most 4096; see the .cpp for why a cap).
+// The luminance (pixel units) from which a pixel belongs to the clipping plateau: a neutral pixel
+// within one half-float step of the largest channel value, when the defects hold a plateau
+// (DefectReport::plateau) or values at the half-float ceiling; +∞ otherwise.
+float plateau_level_units(const DefectReport& defects);
+
+// The sources in decreasing peak luminance (at most 4096; see the .cpp for why a cap). Peaks are
+// the pixels above their segment's T_peak and, above the horizon, the clipping plateau's pixels
+// (a clipped sun may stand only 1.5–3× above the circumsolar sky).
 std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& layout,
-                                       const std::vector<Segment>& segments,
+                                       const std::vector<Segment>& segments, const DefectReport& defects,
                                        const ExtractOptions& options);
 
 // What cutting one source removes. Filled pixel values replace the source's pixels (per
@@ -145,11 +165,14 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
 
 // Kinds: at most one "sun", the rest "bright-source"; each light's extra["kind_reason"] says
 // why. The sun is the strongest source above the horizon that is compact (spread ≤ 3°, not
-// bordering a source of ≥ 1/3 its illuminance), and only if it is also neutral or warm (b/r, g/r ≤ 1.25), stands
-// ≥ 100× above its segment's sky and gives ≥ 3 % of the cut sky's horizontal illuminance at
-// normal incidence (both waived when it is saturated), and ≥ 3× the next source. Also drops sources beyond max_lights or below
-// min_illuminance_lux (they stay in the map). sky_horizontal_lux: of the cut map.
-void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux,
+// bordering a source of ≥ 1/3 its illuminance), and only if it is also neutral or warm (b/r, g/r
+// ≤ 1.25), stands ≥ 100× above its segment's sky and gives ≥ 3 % of the cut sky's horizontal
+// illuminance at normal incidence (both waived when it is saturated), and ≥ 3× the next source.
+// Then drops (they stay in the map) sources below min_illuminance_lux, under SourcePolicy::kCompact
+// every source but the sun that is extended or below min_share, and all beyond max_lights.
+// sky_horizontal_lux: of the map with every source found cut; total_horizontal_lux: of the map
+// as given (min_share's reference, which no cut changes).
+void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux, double total_horizontal_lux,
                       const ExtractOptions& options);
 
 // Writes the fill into img (channels 3) — the cut map.
