@@ -313,22 +313,33 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
   auto share = [&](const CutSource& c) {
     return sky_horizontal_lux > 0.0 ? c.light.illuminance_lux / sky_horizontal_lux : INFINITY;
   };
-  // The candidate: the strongest compact source above the horizon. If it fails a test there is
-  // no sun: the sun, when a probe shows it, is that source.
+  // The candidate: the strongest compact source above the horizon, a saturated one first (the
+  // clip is direct evidence, and what the camera kept of a clipped sun may be less than a piece
+  // of bright sky gives). If it fails a test there is no sun: the sun, when a probe shows it, is
+  // that source. A saturated candidate is judged against the other saturated sources only, and
+  // its colour is not judged: both are what the clip left (its white minus the sky around it).
   int sun = -1;
   std::string refused;
-  for (std::size_t n = 0; n < s.size(); ++n) {
+  int candidate = -1;
+  for (bool saturated : {true, false}) {
+    for (std::size_t n = 0; n < s.size() && candidate < 0; ++n)
+      if (s[n].light.elevation_deg > 0.0 && s[n].light.saturated == saturated && compact(s[n]))
+        candidate = static_cast<int>(n);
+    if (candidate >= 0) break;
+  }
+  for (int n = candidate; n >= 0; n = -1) {
     const CutSource& c = s[n];
-    if (c.light.elevation_deg <= 0.0 || !compact(c)) continue;
+    const bool sat = c.light.saturated;
     const double r = std::max(c.colour[0], 1e-12);
     const double blue = c.colour[2] / r, green = c.colour[1] / r;
     double next = 0.0;
     for (std::size_t m = 0; m < s.size(); ++m)
-      if (m != n) next = std::max(next, s[m].light.illuminance_lux);
+      if (static_cast<int>(m) != n && (!sat || s[m].light.saturated)) next = std::max(next, s[m].light.illuminance_lux);
     const double dominance = next > 0.0 ? c.light.illuminance_lux / next : INFINITY;
     const double prominence = share(c);
-    const std::string what = "the strongest compact source above the horizon ";
-    if (blue > kSunBlueMax || green > kSunBlueMax)
+    const std::string what = sat ? "the strongest saturated compact source above the horizon "
+                                 : "the strongest compact source above the horizon ";
+    if (!sat && (blue > kSunBlueMax || green > kSunBlueMax))
       refused = what + "is not neutral or warm (b/r " + format_fixed(blue, 2) + ", g/r " + format_fixed(green, 2) + " > " +
                 format_fixed(kSunBlueMax, 2) + "): sky or a window, not the sun";
     else if (c.contrast < kSunContrastMin && !c.light.saturated)
@@ -338,18 +349,20 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
       refused = what + "gives only " + format_fixed(100.0 * prominence, 2) + " % of the sky's horizontal illuminance (< " +
                 format_fixed(100.0 * kSunProminenceMin, 0) + " %): too weak to be the sun";
     else if (dominance < kSunDominance)
-      refused = what + "gives only " + format_fixed(dominance, 2) + "× the next source (< " + format_fixed(kSunDominance, 0) +
-                "): lamps or clouds, not one sun";
+      refused = what + "gives only " + format_fixed(dominance, 2) + "× the next " + (sat ? "saturated " : "") +
+                "source (< " + format_fixed(kSunDominance, 0) + "): lamps or clouds, not one sun";
     else {
-      sun = static_cast<int>(n);
+      sun = n;
       s[n].light.kind = "sun";
       s[n].light.extra["kind_reason"] =
-          "strongest compact source above the horizon (spread " + format_fixed(c.spread_deg, 2) + "°), neutral or warm (b/r " +
-          format_fixed(blue, 2) + "), " + format_fixed(c.contrast, 0) + "× its sky, " + format_fixed(100.0 * prominence, 1) +
-          " % of the sky's illuminance, " +
-          (std::isfinite(dominance) ? format_fixed(dominance, 1) + "× the next source" : "the only source");
+          sat ? "strongest saturated compact source above the horizon (spread " + format_fixed(c.spread_deg, 2) + "°), " +
+                    (std::isfinite(dominance) ? format_fixed(dominance, 1) + "× the next saturated source"
+                                              : "the only saturated source")
+              : "strongest compact source above the horizon (spread " + format_fixed(c.spread_deg, 2) +
+                    "°), neutral or warm (b/r " + format_fixed(blue, 2) + "), " + format_fixed(c.contrast, 0) +
+                    "× its sky, " + format_fixed(100.0 * prominence, 1) + " % of the sky's illuminance, " +
+                    (std::isfinite(dominance) ? format_fixed(dominance, 1) + "× the next source" : "the only source");
     }
-    break;
   }
   std::vector<char> keep(s.size(), 1);
   for (std::size_t n = 0; n < s.size(); ++n) {

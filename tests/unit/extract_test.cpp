@@ -752,5 +752,61 @@ TEST(Extract, LowerHemisphereOnlyOnRequest) {
   }
 }
 
+// A flat-topped sun: six equal neutral pixels at the file's maximum over a clear sky, in a float
+// map. Carrying 59.9 klx (0.65 × the clear-sky 92 klx at 40°) it is a sun the camera kept (a
+// uniform disc, a calibrated map), not a clip; the same plateau at a twentieth of that is clipped.
+// Regression: every flat top was called saturated, and compensation raised a captured 59.9 klx.
+TEST(Extract, FlatTopIsSaturatedOnlyBelowAPlausibleSun) {
+  for (double e_lux : {59900.0, 2995.0}) {
+    SceneSpec p;
+    p.sun_disk = false;
+    Scene s = make_scene(p);
+    const int w = s.layout.width(), h = s.layout.height();
+    const int i0 = static_cast<int>((p.azimuth_deg / 360.0 + 0.5) * w);
+    const int j0 = static_cast<int>((90.0 - p.elevation_deg) / 180.0 * h);
+    double omega = 0.0;
+    for (int j = j0; j < j0 + 2; ++j)
+      for (int i = i0; i < i0 + 3; ++i) omega += s.layout.solid_angle(i, j);
+    const float v = static_cast<float>(e_lux / (kK * omega));
+    for (int j = j0; j < j0 + 2; ++j)
+      for (int i = i0; i < i0 + 3; ++i)
+        for (int ch = 0; ch < 3; ++ch) s.img.plane(ch)[static_cast<std::size_t>(j) * w + i] = v;
+    const DefectReport d = defects_of(s.img, s.layout);
+    ASSERT_TRUE(d.plateau) << e_lux;
+    const ExtractResult r = extract(&s);
+    const CutSource* sun = only_sun(r);
+    ASSERT_NE(sun, nullptr) << e_lux;
+    const bool captured = e_lux > 10000.0;
+    EXPECT_EQ(sun->light.saturated, !captured) << e_lux;
+    const std::string why = sun->light.extra.value("saturation", "");
+    EXPECT_NE(why.find(captured ? "captured, not clipped" : "clipped in the capture"), std::string::npos) << why;
+  }
+}
+
+// The paper's central case: a sun 5× under-exposed and clipped at twice the circumsolar sky (its
+// plateau far below T_peak, 20× the segment's median) is still found, as a saturated sun where
+// the sun is. Regression: such a plateau gave no light at all.
+TEST(Extract, SunClippedNearTheSkyIsFoundSaturated) {
+  for (double el : {12.0, 40.0, 70.0}) {
+    SceneSpec p;
+    p.elevation_deg = el;
+    p.sun_disk = false;
+    const Scene sky = make_scene(p);
+    float circumsolar = 0.0f;  // the brightest sky pixel's largest channel
+    for (int ch = 0; ch < 3; ++ch)
+      for (std::size_t n = 0; n < sky.img.pixel_count(); ++n) circumsolar = std::max(circumsolar, sky.img.plane(ch)[n]);
+    p.sun_disk = true;
+    p.defects.sun_scale = 0.2;
+    p.defects.clip_max = 2.0 * circumsolar;
+    Scene s = make_scene(p);
+    const ExtractResult r = extract(&s);
+    const CutSource* sun = only_sun(r);
+    ASSERT_NE(sun, nullptr) << el;
+    EXPECT_TRUE(sun->light.saturated) << el;
+    EXPECT_LE(angle_deg(sun->light.direction, s.sun), std::max(sun->light.angular_radius_deg, direction_tol_deg(s.layout)))
+        << el;
+  }
+}
+
 }  // namespace
 }  // namespace probe
