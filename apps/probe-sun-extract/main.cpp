@@ -226,8 +226,11 @@ int run_extract(Options& o) {
   std::ostream& os = stdout_taken ? std::cerr : std::cout;
   os << o.input << " (" << doc.probe.layout << " " << layout.width() << "x" << layout.height() << ", "
      << num(k, 6) << " cd/m² per unit: " << nits.rule << ", orientation " << num(orientation, 6) << "°)\n";
-  if (res.sources.empty()) {
-    os << "  no source above the thresholds (" << res.regions_found << " found)\n";
+  if (res.sources.empty() && res.regions_found == 0) {
+    os << "  no source above the thresholds\n";
+  } else if (res.sources.empty()) {
+    os << "  no light: " << res.regions_found << " source" << (res.regions_found == 1 ? "" : "s")
+       << " found, all left in the map (extended, weak or beyond --max-lights; --all-sources makes every source a light)\n";
   } else {
     os << "  " << res.sources.size() << " light" << (res.sources.size() == 1 ? "" : "s") << " of "
        << res.regions_found << " sources found:\n";

@@ -316,8 +316,15 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
   // The candidate: the strongest compact source above the horizon, a saturated one first (the
   // clip is direct evidence, and what the camera kept of a clipped sun may be less than a piece
   // of bright sky gives). If it fails a test there is no sun: the sun, when a probe shows it, is
-  // that source. A saturated candidate is judged against the other saturated sources only, and
-  // its colour is not judged: both are what the clip left (its white minus the sky around it).
+  // that source. A saturated candidate's colour is not judged (what the clip left: its white
+  // minus the sky around it), and its dominance only over its rivals: sources that are neutral
+  // or warm, saturated, or peak at half its clip level or more (a lamp clipped in one channel).
+  // Why: it keeps only a lower bound of its energy, which pieces of blue sky between leaves,
+  // well below the clip, may exceed; a second clipped lamp is a rival whatever its colour.
+  auto neutral_or_warm = [](const CutSource& c) {
+    const double r = std::max(c.colour[0], 1e-12);
+    return c.colour[2] / r <= kSunBlueMax && c.colour[1] / r <= kSunBlueMax;
+  };
   int sun = -1;
   std::string refused;
   int candidate = -1;
@@ -334,7 +341,9 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     const double blue = c.colour[2] / r, green = c.colour[1] / r;
     double next = 0.0;
     for (std::size_t m = 0; m < s.size(); ++m)
-      if (static_cast<int>(m) != n && (!sat || s[m].light.saturated)) next = std::max(next, s[m].light.illuminance_lux);
+      if (static_cast<int>(m) != n && (!sat || s[m].light.saturated || neutral_or_warm(s[m]) ||
+                                       s[m].light.peak_nits >= 0.5 * c.light.peak_nits))
+        next = std::max(next, s[m].light.illuminance_lux);
     const double dominance = next > 0.0 ? c.light.illuminance_lux / next : INFINITY;
     const double prominence = share(c);
     const std::string what = sat ? "the strongest saturated compact source above the horizon "
@@ -349,15 +358,15 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
       refused = what + "gives only " + format_fixed(100.0 * prominence, 2) + " % of the sky's horizontal illuminance (< " +
                 format_fixed(100.0 * kSunProminenceMin, 0) + " %): too weak to be the sun";
     else if (dominance < kSunDominance)
-      refused = what + "gives only " + format_fixed(dominance, 2) + "× the next " + (sat ? "saturated " : "") +
+      refused = what + "gives only " + format_fixed(dominance, 2) + "× the next " + (sat ? "rival " : "") +
                 "source (< " + format_fixed(kSunDominance, 0) + "): lamps or clouds, not one sun";
     else {
       sun = n;
       s[n].light.kind = "sun";
       s[n].light.extra["kind_reason"] =
           sat ? "strongest saturated compact source above the horizon (spread " + format_fixed(c.spread_deg, 2) + "°), " +
-                    (std::isfinite(dominance) ? format_fixed(dominance, 1) + "× the next saturated source"
-                                              : "the only saturated source")
+                    (std::isfinite(dominance) ? format_fixed(dominance, 1) + "× the next rival source"
+                                              : "no rival source")
               : "strongest compact source above the horizon (spread " + format_fixed(c.spread_deg, 2) +
                     "°), neutral or warm (b/r " + format_fixed(blue, 2) + "), " + format_fixed(c.contrast, 0) +
                     "× its sky, " + format_fixed(100.0 * prominence, 1) + " % of the sky's illuminance, " +

@@ -65,7 +65,7 @@ cli_test(sun-extract.lights-to-stdout RC 0 CMD "${X} ${SAMPLE} --lights-out -"
 cli_test(sun-extract.json-with-lights-on-stdout RC 0 CMD "${X} ${SAMPLE} --lights-out - --json"
   STDOUT "^{\n  \"format\": \"probe-lights/1\"" STDERR "^{\"file\":[^\n]*\"kind\":\"sun\"")
 cli_test(sun-extract.stdin RC 0 CMD "cat ${SAMPLE} | ${X} --json -" STDOUT "^{\"file\":\"-\",.*\"kind\":\"sun\"")
-cli_test(sun-extract.max-lights-0 RC 0 CMD "${X} --max-lights 0 ${SAMPLE}" STDOUT "no source above the thresholds")
+cli_test(sun-extract.max-lights-0 RC 0 CMD "${X} --max-lights 0 ${SAMPLE}" STDOUT "no light: 1 source found, all left in the map")
 
 # probe-sky round trips, against the truth probe-sky writes (1k, float, map azimuth = compass at
 # orientation 0). Why the tolerances: the issue's — direction within a quarter pixel (0.088° at
@@ -98,7 +98,7 @@ cli_test(sun-extract.sky-dim-clipped-sun RC 0
 # No source above the thresholds is a normal result: exit 0, no lights.
 cli_test(sun-extract.uniform-sky RC 0
   CMD "probe-sky -q --width 512 --model cie-custom:0,-1,0,-1,0 --no-sun --sun-elevation 40 -o in.exr && ${X} in.exr --lights-out ok.json"
-  STDOUT "no source above the thresholds \\(0 found\\)" CHECK "grep -q '\"lights\": \\[\\]' ok.json")
+  STDOUT "no source above the thresholds\n" CHECK "grep -q '\"lights\": \\[\\]' ok.json")
 foreach(type 1 3 5)
   cli_test(sun-extract.overcast-cie-${type} RC 0
     CMD "probe-sky -q --width 512 --model cie:${type} --no-sun --noise 0.02 --sun-elevation 30 -o in.exr && ${X} --json in.exr > ok.json"
@@ -133,7 +133,7 @@ if(EXISTS ${MANIFEST})
         CHECK "${SUN_AT} ok.json peak ok.r.json 1")
     elseif(visible MATCHES "^no")
       cli_test(sun-extract.probe-no-sun.${n} RC 0 CMD "${X} -q ${p} > ok.txt && cat ok.txt"
-        STDOUT "(no source above the thresholds|bright-source)"
+        STDOUT "(no source above the thresholds|no light: [0-9]+ sources? found|bright-source)"
         CHECK "! grep -q '[.] sun:' ok.txt")
     endif()
   endforeach()
