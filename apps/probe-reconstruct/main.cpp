@@ -56,7 +56,7 @@ struct Outcome {
   const SkyReconstruction& r;
   const std::optional<SkyFitResult>& fitted;
   const NitsChoice& nits;
-  double map_azimuth_deg, map_elevation_deg;  // the extracted sun's
+  std::optional<SeenSun> seen;                // the extracted sun's, if any
   double sun_map_azimuth_deg;                 // the reconstructed sun's
   double sun_map_lux;                         // the map's sun at the probe's nits per unit
   int day_of_year;
@@ -77,10 +77,16 @@ json report_json(const Options& o, const Outcome& x) {
   rep["orientation_deg"] = round6(x.cap.orientation_deg);
   rep["orientation_from"] = x.cap.orientation_how;
   rep["derived"] = x.cap.derived;
-  rep["sun"] = {{"elevation_deg", round6(x.cap.sun_elevation_deg)}, {"compass_azimuth_deg", round6(x.cap.sun.azimuth_deg)},
-                {"map_azimuth_deg", round6(x.sun_map_azimuth_deg)}, {"extracted_elevation_deg", round6(x.map_elevation_deg)},
-                {"extracted_map_azimuth_deg", round6(x.map_azimuth_deg)}, {"direction_difference_deg", round6(x.sun.difference_deg)},
-                {"day_of_year", x.day_of_year}};
+  json sun = {{"elevation_deg", round6(x.cap.sun_elevation_deg)}, {"compass_azimuth_deg", round6(x.cap.sun.azimuth_deg)},
+              {"map_azimuth_deg", round6(x.sun_map_azimuth_deg)}};
+  if (x.seen)
+    sun.update({{"extracted_elevation_deg", round6(x.seen->elevation_deg)},
+                {"extracted_map_azimuth_deg", round6(x.seen->azimuth_deg)},
+                {"direction_difference_deg", round6(*x.sun.difference_deg)}});
+  sun["placement"] = !x.seen ? "solar-position" : x.sun.extracted_is_sun ? "extracted-moved" : "extracted-not-the-sun";
+  sun["placed"] = x.sun.placed;
+  sun["day_of_year"] = x.day_of_year;
+  rep["sun"] = sun;
   json sky;
   sky["model"] = fit ? std::string("fit") : fit_type ? std::string("fit-type") : o.sky;
   sky["spec"] = x.r.spec.name();
@@ -131,8 +137,10 @@ void print_report(std::ostream& os, const Options& o, const Outcome& x, const La
   os << "  time: " << format_iso8601(x.cap.time.utc) << " from " << x.cap.time_how << "\n";
   os << "  orientation: " << cli::fixed(x.cap.orientation_deg, 3) << "° from " << x.cap.orientation_how << "\n";
   os << "  sun: elevation " << cli::fixed(x.cap.sun_elevation_deg, 3) << "°, compass azimuth " << cli::fixed(x.cap.sun.azimuth_deg, 3)
-     << "° (map " << cli::fixed(x.sun_map_azimuth_deg, 3) << "°); " << cli::fixed(x.sun.difference_deg, 3)
-     << "° from the extracted sun\n";
+     << "° (map " << cli::fixed(x.sun_map_azimuth_deg, 3) << "°); ";
+  if (!x.seen) os << "no sun was extracted: placed by the solar position\n";
+  else if (x.sun.extracted_is_sun) os << cli::fixed(*x.sun.difference_deg, 3) << "° from the extracted sun\n";
+  else os << cli::fixed(*x.sun.difference_deg, 3) << "° from the extracted light, which is not the sun\n";
   os << "  sky: " << x.r.spec.name() << ", RP-21 " << (x.r.condition == IesSky::kClear ? "clear" : "partly cloudy")
      << " daylight, calibrated by " << x.r.calibration_how;
   if (x.r.calibration_point)
@@ -196,9 +204,16 @@ int run_reconstruct(Options& o) {
   if (o.lights) doc = read_lights(*o.lights);
   else if (!img.meta.lights_json.empty()) doc = parse_lights(img.meta.lights_json, o.input);
   else throw UsageError("no lights: give --lights LIGHTS.json (from probe-sun-extract)", o.input);
-  const int sun_index = find_sun(doc);
-  if (sun_index < 0) throw DataError(lights_path, "no light of kind \"sun\": nothing to reconstruct (probe-sun-extract found none)");
-  if (doc.lights[sun_index].elevation_deg <= 0.0) throw DataError(lights_path, "the extracted sun is below the horizon");
+  // The extracted sun, if any above the horizon: it derives what is not given, and is moved to
+  // the solar position; without one the sun is placed by the solar position alone.
+  int sun_index = find_sun(doc);
+  std::optional<Vec3> sun_seen;
+  std::optional<SeenSun> seen;
+  if (sun_index >= 0 && doc.lights[sun_index].elevation_deg > 0.0) {
+    sun_seen = doc.lights[sun_index].direction.normalized();
+    seen = SeenSun{};
+    azimuth_elevation_deg(*sun_seen, &seen->azimuth_deg, &seen->elevation_deg);
+  }
 
   // Where, when and which way; the sun there and then.
   CaptureOptions co;
@@ -210,13 +225,28 @@ int run_reconstruct(Options& o) {
   if (o.morning) co.morning = true;
   if (o.afternoon) co.morning = false;
   co.orientation_deg = c.orientation_deg;
-  const Vec3 sun_seen = doc.lights[sun_index].direction.normalized();
-  double map_az = 0, map_el = 0;
-  azimuth_elevation_deg(sun_seen, &map_az, &map_el);
-  const CaptureContext cap = resolve_capture(co, img.meta, map_az, map_el, o.input);
+  CaptureContext cap;
+  try {
+    cap = resolve_capture(co, img.meta, seen, o.input);
+  } catch (const UsageError& e) {
+    if (seen) throw;
+    throw UsageError(std::string(e.what()) + " (" + lights_path + " holds no sun above the horizon)");
+  }
   for (const auto& w : cap.warnings) cli::warn(w);
   const ReconstructedSun sun = reconstruct_sun(cap, sun_seen, o.input);
   if (!sun.warning.empty()) cli::warn(sun.warning);
+  if (!sun.extracted_is_sun) {
+    if (sun_index >= 0) {
+      doc.lights[sun_index].kind = "bright-source";
+      doc.lights[sun_index].extra["kind_reason"] = "not the sun: " + sun.placed;
+    }
+    Light placed;
+    placed.kind = "sun";
+    placed.direction = sun.direction;
+    placed.extra["kind_reason"] = sun.placed;
+    doc.lights.push_back(placed);
+    sun_index = static_cast<int>(doc.lights.size()) - 1;
+  }
   const double sun_elev = cap.sun_elevation_deg;
   const int doy = day_of_year(cap.time.utc);
 
@@ -244,7 +274,7 @@ int run_reconstruct(Options& o) {
   doc.probe.nits_rule = "probe-reconstruct " + std::string(fit ? "fit" : fit_type ? "fit-type" : o.sky);
   doc.probe.orientation_deg = cap.orientation_deg;
 
-  const Outcome x{cap, sun, r, fitted, nits, map_az, map_el, s.azimuth_deg, sun_map_e, doy};
+  const Outcome x{cap, sun, r, fitted, nits, seen, s.azimuth_deg, sun_map_e, doy};
   json rep = report_json(o, x);
   json details = rep;
   details.erase("file");

@@ -216,7 +216,7 @@ Site capture_site(const Place& place, std::optional<double> elevation_m, const I
   return site;
 }
 
-CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, double map_az, double map_el,
+CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, const std::optional<SeenSun>& seen,
                                const std::string& input) {
   CaptureContext c;
   // Where.
@@ -242,11 +242,13 @@ CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, d
     throw UsageError("when was the probe taken? give --date YYYY-MM-DD (the time of day follows from the sun), "
                      "or --time");
   if (!when) {
+    if (!seen)
+      throw UsageError("no extracted sun to derive the time of day from: give --time (on --date, or ISO 8601)");
     if (!orientation && file_orientation) {
       orientation = file_orientation;
       c.orientation_how = "the file's probe:orientation";
     }
-    when = time_from_sun(o, c, *date, orientation, map_az, map_el, input, &c.time_how);
+    when = time_from_sun(o, c, *date, orientation, seen->azimuth_deg, seen->elevation_deg, input, &c.time_how);
     c.derived.push_back("time " + format_iso8601(when->utc) + ": " + c.time_how);
   }
   c.time = *when;
@@ -255,8 +257,16 @@ CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, d
   if (c.sun_elevation_deg <= 0.0)
     throw DataError(input, "the sun is below the horizon at " + format_iso8601(c.time.utc) + " in " +
                                place_label(c.place) + " (elevation " + format_fixed(c.sun_elevation_deg, 2) +
-                               " degrees) but the probe shows one: wrong place, time or zone");
+                               " degrees): wrong place, time or zone, or nothing to reconstruct");
+  if (!orientation && !seen) {
+    if (!file_orientation)
+      throw UsageError("no extracted sun to derive the orientation from: give --orientation DEG (the compass "
+                       "azimuth the map's centre faces)");
+    orientation = file_orientation;
+    c.orientation_how = "the file's probe:orientation";
+  }
   if (!orientation) {
+    const double map_az = seen->azimuth_deg;
     orientation = orientation_from_sun(map_az, c.sun.azimuth_deg);
     c.orientation_how = "derived from the extracted sun's map azimuth " + format_fixed(map_az, 3) +
                         "° and its compass azimuth " + format_fixed(c.sun.azimuth_deg, 3) + "°";

@@ -3,6 +3,7 @@
 #include "probe/format.h"
 
 #include "probe/error.h"
+#include "probe/instant.h"
 #include "probe/photometry.h"
 
 #include <algorithm>
@@ -68,16 +69,35 @@ int find_sun(const LightsDocument& doc) {
   return best;
 }
 
-ReconstructedSun reconstruct_sun(const CaptureContext& c, const Vec3& extracted, const std::string& input) {
+ReconstructedSun reconstruct_sun(const CaptureContext& c, const std::optional<Vec3>& extracted, const std::string& input) {
   ReconstructedSun r;
   r.direction = direction_from_deg(c.sun.azimuth_deg - c.orientation_deg, c.sun_elevation_deg);
-  r.difference_deg = angle_between_deg(r.direction, extracted);
-  if (r.difference_deg > 10.0)
+  const std::string where = "the solar position at " + format_iso8601(c.time.utc) + " (elevation " +
+                            format_fixed(c.sun_elevation_deg, 2) + "°, compass azimuth " + format_fixed(c.sun.azimuth_deg, 2) +
+                            "°) turned by the orientation " + format_fixed(c.orientation_deg, 2) + "°";
+  if (!extracted) {
+    r.placed = where + "; no sun was extracted";
+    return r;
+  }
+  r.difference_deg = angle_between_deg(r.direction, *extracted);
+  // Why 10°: a probe's sun stands within a degree of the solar position once place, time and
+  // orientation are right; 10° away is another light, or one of them is wrong.
+  r.extracted_is_sun = *r.difference_deg <= 10.0;
+  if (!r.extracted_is_sun && !c.derived.empty())
     throw DataError(input, "the computed sun (elevation " + format_fixed(c.sun_elevation_deg, 2) + ", compass azimuth " +
-                               format_fixed(c.sun.azimuth_deg, 2) + ") is " + format_fixed(r.difference_deg, 2) +
-                               " degrees from the extracted one: wrong place, time or orientation");
-  if (r.difference_deg > 2.0)
-    r.warning = "the computed sun is " + format_fixed(r.difference_deg, 2) +
+                               format_fixed(c.sun.azimuth_deg, 2) + ") is " + format_fixed(*r.difference_deg, 2) +
+                               " degrees from the extracted one, from which the " +
+                               (c.derived.size() == 2 ? "time and orientation were" : c.derived[0].substr(0, c.derived[0].find(' ')) + " was") +
+                               " derived: wrong place, time or orientation");
+  r.placed = where + (r.extracted_is_sun ? "; the extracted sun, " + format_fixed(*r.difference_deg, 2) + "° away, moved there"
+                                         : "; the extracted sun, " + format_fixed(*r.difference_deg, 2) +
+                                               "° away, is not the sun and stays a bright source");
+  if (!r.extracted_is_sun)
+    r.warning = "the computed sun is " + format_fixed(*r.difference_deg, 2) +
+                " degrees from the extracted one, which stays a bright source: a new sun is placed by the solar "
+                "position (if the probe shows its sun there, check the place, time and orientation)";
+  else if (*r.difference_deg > 2.0)
+    r.warning = "the computed sun is " + format_fixed(*r.difference_deg, 2) +
                 " degrees from the extracted one: check the place, time and orientation";
   return r;
 }
@@ -185,7 +205,7 @@ double rescale_lights(LightsDocument* doc, int sun_index, const std::array<doubl
   for (int ch = 0; ch < 3; ++ch)
     s.rgb_irradiance[ch] = y_old > 0.0 ? s.rgb_irradiance[ch] * y_new / y_old : y_new / (weights[0] + weights[1] + weights[2]);
   s.extra["map_illuminance_lux"] = round_sig6(sun_map_e);
-  s.extra["extracted_direction"] = {seen.x, seen.y, seen.z};
+  if (s.illuminance_lux > 0.0) s.extra["extracted_direction"] = {seen.x, seen.y, seen.z};
   s.direction = sun;
   azimuth_elevation_deg(sun, &s.azimuth_deg, &s.elevation_deg);
   s.illuminance_lux = r.sun_illuminance_lux;

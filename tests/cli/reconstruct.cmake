@@ -85,10 +85,30 @@ cli_test(reconstruct.sun-below-horizon RC 65
   STDERR "the sun is below the horizon at 2005-06-21T23:00:00Z.*wrong place, time or zone")
 cli_test(reconstruct.wrong-hemisphere RC 65
   CMD "${CUT40} && ${RC_} c.exr --lights c.json --lat -53.27 --lon 34.32 --time 2005-06-21T09:00:00Z"
-  STDERR "degrees from the extracted one: wrong place, time or orientation")
-cli_test(reconstruct.wrong-orientation RC 65
-  CMD "${CUT40} && ${RC_} c.exr --lights c.json --lat 53.27 --lon 34.32 --time 2005-06-21T09:00:00Z --orientation 90"
-  STDERR "65\\.[0-9]+ degrees from the extracted one: wrong place, time or orientation")
+  STDERR "degrees from the extracted one, from which the orientation was derived: wrong place, time or orientation")
+# Time and orientation given, the extracted sun 65° away: it is another light (or the orientation
+# is wrong, which the warning says); the sun goes where the solar position puts it.
+cli_test(reconstruct.extracted-far-from-the-solar-position RC 0
+  CMD "${CUT40} && ${RC_} c.exr --lights c.json --lat 53.27 --lon 34.32 --time 2005-06-21T09:00:00Z --orientation 90 --json --lights-out o.json"
+  STDOUT "\"placement\":\"extracted-not-the-sun\""
+  STDERR "65\\.[0-9]+ degrees from the extracted one, which stays a bright source: a new sun is placed by the solar position"
+  CHECK "test $(jq '[.lights[] | select(.kind == \"sun\")] | length' o.json) = 1 && test $(jq '[.lights[] | select(.kind == \"bright-source\")] | length' o.json) = 1")
+# No sun extracted (all left in the map), place, time and orientation given: the sun is placed by
+# the solar position and given the model's illuminance, within the round trip's bounds.
+cli_test(reconstruct.roundtrip-no-extracted-sun RC 0
+  CMD "${RT} ${BRYANSK} 2005-06-21T09:00:00Z 30 179 \"--model cie:12\" \"--time 2005-06-21T09:00:00Z --orientation 30\" \"--max-lights 0\""
+  STDOUT "${RT_OK}")
+cli_test(reconstruct.no-extracted-sun-text RC 0
+  CMD "${CUT40} && ${TOOLS_DIR}/probe-sun-extract -q --max-lights 0 s.exr -o c0.exr --lights-out c0.json > /dev/null && ${RC_} c0.exr --lights c0.json --lat 53.27 --lon 34.32 --time 2005-06-21T09:00:00Z --orientation 0"
+  STDOUT "no sun was extracted: placed by the solar position
+")
+# Without an extracted sun nothing can be derived: the time and orientation must be given.
+cli_test(reconstruct.no-extracted-sun-needs-time RC 64
+  CMD "${CUT40} && ${TOOLS_DIR}/probe-sun-extract -q --max-lights 0 s.exr -o c0.exr --lights-out c0.json > /dev/null && ${RC_} c0.exr --lights c0.json --lat 53.27 --lon 34.32 --date 2005-06-21 -o o.exr"
+  STDERR "no extracted sun to derive the time of day from: give --time .*holds no sun above the horizon" CHECK "test ! -e o.exr")
+cli_test(reconstruct.no-extracted-sun-needs-orientation RC 64
+  CMD "${CUT40} && ${TOOLS_DIR}/probe-sun-extract -q --max-lights 0 s.exr -o c0.exr --lights-out c0.json > /dev/null && ${RC_} c0.exr --lights c0.json --lat 53.27 --lon 34.32 --time 2005-06-21T09:00:00Z"
+  STDERR "no extracted sun to derive the orientation from: give --orientation DEG")
 cli_test(reconstruct.never-that-high RC 65
   CMD "${CUT40} && ${RC_} c.exr --lights c.json --lat 53.27 --lon 34.32 --date 2005-12-21"
   STDERR "the sun never reaches the extracted sun's elevation 39\\.9[0-9] degrees")
@@ -96,9 +116,9 @@ cli_test(reconstruct.no-place RC 64 CMD "${CUT40} && ${RC_} c.exr --lights c.jso
   STDERR "where was the probe taken")
 cli_test(reconstruct.no-date RC 64 CMD "${CUT40} && ${RC_} c.exr --lights c.json --lat 53 --lon 34"
   STDERR "when was the probe taken")
-cli_test(reconstruct.no-sun RC 65
+cli_test(reconstruct.no-sun RC 64
   CMD "${TOOLS_DIR}/probe-sky -o s.exr --sun-elevation 40 --no-sun --width 256 > /dev/null && ${TOOLS_DIR}/probe-sun-extract s.exr -o c.exr --lights-out c.json > /dev/null && ${RC_} c.exr --lights c.json --lat 53 --lon 34 --date 2005-06-21"
-  STDERR "no light of kind \"sun\"")
+  STDERR "no extracted sun to derive the time of day from")
 # A sky no CIE sky describes (100 % noise on every pixel): the fit says so.
 cli_test(reconstruct.fit-cannot-fit RC 65
   CMD "${CUT40} && ${TOOLS_DIR}/probe-sky -o n.exr --sun-elevation 40 --sun-azimuth 180 --width 512 --noise 2 > /dev/null && ${RC_} n.exr --lights c.json --lat 53.27 --lon 34.32 --date 2005-06-21 --morning --sky fit"

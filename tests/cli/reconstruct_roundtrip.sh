@@ -1,14 +1,15 @@
 #!/bin/sh
-# reconstruct_roundtrip.sh TOOLS LAT LON UTC ORIENTATION EXPECT_K "SKY_ARGS" "RECONSTRUCT_ARGS"
+# reconstruct_roundtrip.sh TOOLS LAT LON UTC ORIENTATION EXPECT_K "SKY_ARGS" "RECONSTRUCT_ARGS" ["EXTRACT_ARGS"]
 # A probe-reconstruct round trip with known truth: the sun's position for the place and instant
 # (probe-sunpos, NREL SPA), a probe-sky sky with that sun seen from ORIENTATION (SKY_ARGS: model,
 # defects), probe-sun-extract, then probe-reconstruct --lat --lon RECONSTRUCT_ARGS (which give the
 # time or the date). Checks, printing every number: the sun's direct normal illuminance within 3 %
 # of the truth, the recovered nits per unit within 3 % of EXPECT_K (the sky scale: 179, or 179/2^EV
 # for an exposure defect), the reconstructed sun's direction within 0.1° of the truth, the time
-# within 2 minutes and the orientation within 0.2°. Exit 1 on any failure.
+# within 2 minutes and the orientation within 0.2°. EXTRACT_ARGS: probe-sun-extract's options
+# (--max-lights 0: no sun extracted, placed by the solar position). Exit 1 on any failure.
 set -e
-T=$1 LAT=$2 LON=$3 UTC=$4 OR=$5 EXPECT_K=$6 SKY_ARGS=$7 R_ARGS=$8
+T=$1 LAT=$2 LON=$3 UTC=$4 OR=$5 EXPECT_K=$6 SKY_ARGS=$7 R_ARGS=$8 X_ARGS=${9:-}
 num() { sed -n "s/.*\"$1\":\([-0-9.e+]*\).*/\1/p"; }
 pos=$(echo "$UTC $LAT $LON" | "$T/probe-sunpos" --json)
 el=$(echo "$pos" | num elevation_deg)
@@ -17,7 +18,8 @@ doy=$(date -u -d "$UTC" +%j | sed 's/^0*//')
 # shellcheck disable=SC2086
 "$T/probe-sky" -o sky.exr --truth truth.json --width 1024 --sun-elevation "$el" --sun-azimuth "$az" \
   --orientation "$OR" --day-of-year "$doy" $SKY_ARGS > /dev/null
-"$T/probe-sun-extract" -q sky.exr -o cut.exr --lights-out cut.json > /dev/null
+# shellcheck disable=SC2086
+"$T/probe-sun-extract" -q $X_ARGS sky.exr -o cut.exr --lights-out cut.json > /dev/null
 # shellcheck disable=SC2086
 "$T/probe-reconstruct" cut.exr --lights cut.json --lat "$LAT" --lon "$LON" $R_ARGS --json \
   -o abs.exr --lights-out abs.json > rec.json

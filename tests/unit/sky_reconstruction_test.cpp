@@ -53,20 +53,37 @@ CaptureContext capture(double compass_azimuth_deg, double elevation_deg, double 
   return c;
 }
 
-// compass = map + orientation (DESIGN §3); beyond 2° a warning, beyond 10° a data error.
+// compass = map + orientation (DESIGN §3); beyond 2° a warning; beyond 10° the extracted light is
+// not the sun when time and orientation were given, and a data error when either was derived
+// from it.
 TEST(SkyReconstruction, TheComputedSunIsTurnedByTheOrientation) {
-  const CaptureContext c = capture(194.34, 39.89, 30.0);
+  CaptureContext c = capture(194.34, 39.89, 30.0);
   const ReconstructedSun s = reconstruct_sun(c, direction_from_deg(164.34, 39.89), "p.exr");
   double az = 0, el = 0;
   azimuth_elevation_deg(s.direction, &az, &el);
   EXPECT_NEAR(az, 164.34, 1e-9);
   EXPECT_NEAR(el, 39.89, 1e-9);
-  EXPECT_NEAR(s.difference_deg, 0.0, 1e-6);
+  ASSERT_TRUE(s.difference_deg);
+  EXPECT_NEAR(*s.difference_deg, 0.0, 1e-6);
+  EXPECT_TRUE(s.extracted_is_sun);
   EXPECT_TRUE(s.warning.empty());
-  // 5° higher: warned; 15° higher: refused.
+  // 5° higher: warned, still the sun.
   const ReconstructedSun w = reconstruct_sun(c, direction_from_deg(164.34, 44.89), "p.exr");
-  EXPECT_NEAR(w.difference_deg, 5.0, 1e-9);
+  EXPECT_NEAR(*w.difference_deg, 5.0, 1e-9);
+  EXPECT_TRUE(w.extracted_is_sun);
   EXPECT_EQ(w.warning.rfind("the computed sun is 5.00 degrees from the extracted one", 0), 0u) << w.warning;
+  // 15° higher, time and orientation given: another light (a gap in the leaves); the sun is placed.
+  const ReconstructedSun far = reconstruct_sun(c, direction_from_deg(164.34, 54.89), "p.exr");
+  EXPECT_FALSE(far.extracted_is_sun);
+  EXPECT_NEAR(angle_between_deg(far.direction, s.direction), 0.0, 1e-9);
+  EXPECT_NE(far.warning.find("stays a bright source"), std::string::npos) << far.warning;
+  // No extracted sun: placed by the solar position alone.
+  const ReconstructedSun none = reconstruct_sun(c, std::nullopt, "p.exr");
+  EXPECT_FALSE(none.difference_deg);
+  EXPECT_NEAR(angle_between_deg(none.direction, s.direction), 0.0, 1e-9);
+  EXPECT_NE(none.placed.find("no sun was extracted"), std::string::npos) << none.placed;
+  // The orientation derived from that light: it cannot also be not the sun.
+  c.derived.push_back("orientation 30°: derived from the extracted sun's map azimuth");
   EXPECT_THROW(reconstruct_sun(c, direction_from_deg(164.34, 54.89), "p.exr"), DataError);
 }
 

@@ -88,7 +88,17 @@ struct CaptureContext {
 // The orientation, unless given, from the sun's map and compass azimuths. UsageError for missing
 // or inconsistent options; DataError naming `input` when the sun never reaches that elevation on
 // the date or is below the horizon at the instant.
-CaptureContext resolve_capture(const CaptureOptions& options, const ImageMeta& meta, double map_azimuth_deg,
-                               double map_elevation_deg, const std::string& input);
+// Without an extracted sun (nullopt: none was found, or it is not the sun) nothing can be
+// derived: the time must be given (or in the file), and the orientation given or a non-zero
+// probe:orientation in the file; UsageError saying so otherwise.
+struct SeenSun {
+  double azimuth_deg = 0.0, elevation_deg = 0.0;  // map frame (degrees)
+};
+CaptureContext resolve_capture(const CaptureOptions& options, const ImageMeta& meta,
+                               const std::optional<SeenSun>& extracted, const std::string& input);
+inline CaptureContext resolve_capture(const CaptureOptions& options, const ImageMeta& meta, double map_azimuth_deg,
+                                      double map_elevation_deg, const std::string& input) {
+  return resolve_capture(options, meta, SeenSun{map_azimuth_deg, map_elevation_deg}, input);
+}
 
 }  // namespace probe

@@ -25,13 +25,19 @@ namespace probe {
 int find_sun(const LightsDocument& doc);
 
 // The sun the solar position puts into the map (capture's position turned by its orientation),
-// and how far it is from the extracted one. DataError naming `input` beyond 10°.
+// and how far it is from the extracted one (nullopt: none was extracted). Beyond 10° the
+// extracted light is not the sun (a gap in the leaves, a reflection, or a wrong place, time or
+// orientation: the warning says which to check) and a new sun goes where the solar position
+// puts it, when the time and orientation were given; when either was derived from that light,
+// DataError naming `input` (it cannot be both the reference and not the sun).
 struct ReconstructedSun {
-  Vec3 direction;               // world, unit
-  double difference_deg = 0.0;  // from the extracted sun
-  std::string warning;          // non-empty beyond 2°: for the tool to show
+  Vec3 direction;                    // world, unit
+  std::optional<double> difference_deg;  // from the extracted sun, if any
+  bool extracted_is_sun = false;     // the extracted sun moves here; else a new light is added
+  std::string placed;                // how the sun was placed, for the report
+  std::string warning;               // non-empty beyond 2°: for the tool to show
 };
-ReconstructedSun reconstruct_sun(const CaptureContext& capture, const Vec3& extracted_direction,
+ReconstructedSun reconstruct_sun(const CaptureContext& capture, const std::optional<Vec3>& extracted_direction,
                                  const std::string& input);
 
 // The reconstruction's choices (probe-reconstruct's options).
@@ -95,8 +101,9 @@ SkyReconstruction reconstruct_sky(Image* img, const Layout& layout, const std::a
 
 // Rescales the lights document to the reconstruction: every light but the sun (doc->lights
 // [sun_index]) from the document's K (its probe's nits_per_unit, else nits_per_unit_in) to the
-// output's; the sun to the reconstructed direction and illuminance, keeping its colour, with its
-// map illuminance and extracted direction in its extra; the probe's K and sky illuminance.
+// output's; the sun to the reconstructed direction and illuminance, keeping its colour (neutral
+// for a sun that was not extracted), with its map illuminance and extracted direction (if it had
+// one) in its extra; the probe's K and sky illuminance.
 // Returns the map's sun illuminance (lux) at the probe's K.
 double rescale_lights(LightsDocument* doc, int sun_index, const std::array<double, 3>& weights,
                       const Vec3& sun, const SkyReconstruction& r);
