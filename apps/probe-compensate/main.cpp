@@ -197,16 +197,18 @@ int run_compensate(Options& o) {
       cli::warn("\"" + o.output + "\": " + bake_note);
     }
   }
+  // A baked sun is in the map now: the document describes the baked map, and keeps the sun
+  // marked baked (what it was), so no renderer takes it as a live light too.
+  if (baked) {
+    doc.lights[static_cast<std::size_t>(comp.light)].baked = true;
+    doc.sky_horizontal_lux = baked_sky;
+    doc.probe.file = o.output;
+  }
   doc.append_history("probe-compensate", cli::command_line(), details);
 
   if (image_out) {
-    // The baked map's own lights: the document without the light now in the map.
     LightsDocument inside = doc;
     inside.probe.file = o.output;
-    if (baked) {
-      inside.lights.erase(inside.lights.begin() + comp.light);
-      inside.sky_horizontal_lux = baked_sky;
-    }
     img.meta.layout = std::string(layout_name(layout.kind()));
     img.meta.orientation_deg = orientation;
     img.meta.nits_per_unit = k;

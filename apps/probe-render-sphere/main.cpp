@@ -107,6 +107,10 @@ std::unique_ptr<Lit> load(const Options& o, const std::string& path, const std::
       cli::warn("\"" + doc_name + "\": nits per unit " + num(doc->probe.nits_per_unit, 6) + " differs from the probe's " +
                 num(l->k, 6) + ": lights rescaled to the probe's units");
     for (const Light& li : doc->lights) {
+      if (li.baked) {
+        cli::info("\"" + doc_name + "\": a baked " + li.kind + " skipped (the map holds it)");
+        continue;
+      }
       if (li.type != "directional") {
         cli::warn("\"" + doc_name + "\": light of type \"" + li.type + "\" ignored");
         continue;
@@ -174,7 +178,22 @@ int validate(const Options& o, const Lit& l) {
                 << (ok ? "" : "  FAIL") << "\n";
     }
   }
+  // The rig, not the estimator: a live light where the map still holds a source (a baked sun,
+  // or the uncut probe given with its lights) is counted twice. Why 2° and a quarter: a sun's
+  // disc and glare lie within 2° of its light; what a cut leaves there is a few per cent of it.
+  json overlaps = json::array();
+  for (std::size_t n = 0; n < l.lights.size(); ++n) {
+    const RenderLight& li = l.lights[n];
+    const double e_light = k * (weights[0] * li.irradiance[0] + weights[1] * li.irradiance[1] + weights[2] * li.irradiance[2]);
+    const double e_map = k * excess_illuminance_in_cone(l.env, *l.layout, weights, li.direction, 2.0);
+    if (e_light > 0.0 && e_map > 0.25 * e_light) {
+      overlaps.push_back({{"light", n + 1}, {"light_lux", round6(e_light)}, {"map_lux", round6(e_map)}});
+      cli::warn("\"" + l.path + "\": light " + std::to_string(n + 1) + " (" + num(e_light, 6) + " lx) lies where the map " +
+                "still holds a source (" + num(e_map, 6) + " lx within 2° of it): it is counted twice (a baked or uncut map?)");
+    }
+  }
   j["points"] = pts;
+  j["overlapping_lights"] = overlaps;
   j["pass"] = status == kExitOk;
   if (c.json) std::cout << j.dump() << "\n";
   else if (status != kExitOk) cli::warn("\"" + l.path + "\": validation failed: relative error above " + num(100 * o.tolerance, 3) + " %");

@@ -110,10 +110,14 @@ Compensation decide_compensation(const LightsDocument& doc, double sky_horizonta
       throw UsageError("--light " + std::to_string(*o.light + 1) + ": the lights document has " +
                        std::to_string(doc.lights.size()) + " light" + (doc.lights.size() == 1 ? "" : "s"),
                        lights_path);
+    if (doc.lights[*o.light].baked)
+      throw UsageError("--light " + std::to_string(*o.light + 1) +
+                           " is baked into the map already (probe-compensate --bake): compensate the cut map's lights",
+                       lights_path);
     c.light = *o.light;
   } else {
     for (std::size_t n = 0; n < doc.lights.size(); ++n)
-      if (doc.lights[n].kind == "sun") {
+      if (doc.lights[n].kind == "sun" && !doc.lights[n].baked) {
         c.light = static_cast<int>(n);
         break;
       }

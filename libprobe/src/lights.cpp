@@ -45,7 +45,7 @@ Light parse_light(const json& j, const std::string& where, const std::string& pa
   bool has_dir = false, has_angles = false;
   l.extra = split_known(
       j, {"type", "kind", "azimuth_deg", "elevation_deg", "direction", "illuminance_lux", "rgb_irradiance",
-          "solid_angle_sr", "angular_radius_deg", "pixels", "peak_nits", "saturated"},
+          "solid_angle_sr", "angular_radius_deg", "pixels", "peak_nits", "saturated", "baked"},
       [&](const std::string& k) {
         const json& v = j.at(k);
         if (k == "type" || k == "kind") {
@@ -67,9 +67,9 @@ Light parse_light(const json& j, const std::string& where, const std::string& pa
         } else if (k == "pixels") {
           if (!v.is_number_integer()) throw DataError(path, where + ".pixels must be an integer");
           l.pixels = v.get<int>();
-        } else if (k == "saturated") {
-          if (!v.is_boolean()) throw DataError(path, where + ".saturated must be true or false");
-          l.saturated = v.get<bool>();
+        } else if (k == "saturated" || k == "baked") {
+          if (!v.is_boolean()) throw DataError(path, where + "." + k + " must be true or false");
+          (k == "saturated" ? l.saturated : l.baked) = v.get<bool>();
         } else {
           const double x = get_number(j, k.c_str(), where, path);
           if (k == "azimuth_deg") l.azimuth_deg = x, has_angles = true;
@@ -119,6 +119,7 @@ json light_json(const Light& l) {
   j["pixels"] = l.pixels;
   j["peak_nits"] = l.peak_nits;
   j["saturated"] = l.saturated;
+  if (l.baked) j["baked"] = true;
   for (auto it = l.extra.begin(); it != l.extra.end(); ++it) j[it.key()] = it.value();
   return j;
 }
@@ -144,7 +145,8 @@ double Light::horizontal_illuminance_lux() const {
 
 double LightsDocument::lights_horizontal_lux() const {
   double e = 0.0;
-  for (const Light& l : lights) e += l.horizontal_illuminance_lux();
+  for (const Light& l : lights)
+    if (!l.baked) e += l.horizontal_illuminance_lux();
   return e;
 }
 

@@ -3,6 +3,7 @@
 #include "probe/colorspace.h"
 #include "probe/error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -150,6 +151,32 @@ PhotometryPass measure(const Image& img, const Layout& layout, const std::array<
   PhotometryPass pass(layout, weights, normal);
   pass.add_rows(0, img.height(), img.plane(0), img.plane(1), img.plane(2));
   return pass;
+}
+
+double excess_illuminance_in_cone(const Image& img, const Layout& layout, const std::array<double, 3>& w,
+                                  const Vec3& d, double cone_deg) {
+  const double cos_in = std::cos(cone_deg * 3.14159265358979323846 / 180.0);
+  const double cos_out = std::cos(std::min(2.0 * cone_deg, 180.0) * 3.14159265358979323846 / 180.0);
+  double in_l = 0.0, in_w = 0.0, ring_l = 0.0, ring_omega = 0.0;
+  for (int j = 0; j < img.height(); ++j)
+    for (int i = 0; i < img.width(); ++i) {
+      Vec3 p;
+      if (!layout.pixel_direction(i, j, &p)) continue;
+      const double c = p.dot(d);
+      if (c < cos_out) continue;
+      const std::size_t n = static_cast<std::size_t>(j) * img.width() + i;
+      const double y = w[0] * img.plane(0)[n] + w[1] * img.plane(1)[n] + w[2] * img.plane(2)[n];
+      const double omega = layout.solid_angle(i, j);
+      if (c >= cos_in) {
+        in_l += y * omega * c;
+        in_w += omega * c;
+      } else {
+        ring_l += y * omega;
+        ring_omega += omega;
+      }
+    }
+  const double ring = ring_omega > 0.0 ? ring_l / ring_omega : 0.0;
+  return in_l - ring * in_w;
 }
 
 }  // namespace probe

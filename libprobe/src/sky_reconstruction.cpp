@@ -64,7 +64,8 @@ SkyPointCalibration calibrate(const Image& img, const Layout& layout, const std:
 int find_sun(const LightsDocument& doc) {
   int best = -1;
   for (std::size_t n = 0; n < doc.lights.size(); ++n)
-    if (doc.lights[n].kind == "sun" && (best < 0 || doc.lights[n].illuminance_lux > doc.lights[best].illuminance_lux))
+    if (doc.lights[n].kind == "sun" && !doc.lights[n].baked &&
+        (best < 0 || doc.lights[n].illuminance_lux > doc.lights[best].illuminance_lux))
       best = static_cast<int>(n);
   return best;
 }

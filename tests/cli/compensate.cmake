@@ -163,7 +163,14 @@ cli_test(compensate.bake RC 0
   SETUP "probe-sky -q --width 1024 -o in.exr --sun-elevation 35 --sun-azimuth 30 --sun-scale 0.2 > /dev/null && ${C_CUT}"
   CMD "${X} in.cut.exr --lights in.l.json --lights-out ok.json --bake -o ok.exr && probe-range --json ok.exr > ok.b.json && probe-range --json in.cut.exr > ok.c.json && probe-sun-extract -q ok.exr --lights-out ok.x.json > /dev/null"
   STDOUT "\n  baked into ok.exr: disk of radius 0\\.2665°, 1\\.3[0-9]*e\\+09 cd/m², [0-9]+ px. the map now gives [0-9.]+ lx horizontal\n$"
-  CHECK "${REL} $(${C_RANGE_H} ok.b.json) $(awk -v a=$(${C_RANGE_H} ok.c.json) -v b=$(${LSUN} horizontal ok.json) 'BEGIN{print a + b}') 0.001 && ${REL} $(${LSUN} normal ok.x.json) $(${LSUN} normal ok.json) 0.005 && grep -q -a 'probe-compensate' ok.exr && ! grep -q -a '\"kind\": \"sun\"' ok.exr && ${C_NO_TEMP}")
+  CHECK "${REL} $(${C_RANGE_H} ok.b.json) $(awk -v a=$(${C_RANGE_H} ok.c.json) -v b=$(${LSUN} horizontal ok.json) 'BEGIN{print a + b}') 0.001 && ${REL} $(${LSUN} normal ok.x.json) $(${LSUN} normal ok.json) 0.005 && grep -q -a 'probe-compensate' ok.exr && grep -q -a '\"baked\": true' ok.exr && grep -q '\"baked\": true' ok.json && ${C_NO_TEMP}")
+# The document beside a baked map marks its sun baked, so a renderer given both does not count it
+# twice. Regression: b.json listed the baked sun as a live light (133 klx rendered, 74 klx in the map).
+cli_test(compensate.baked-sun-not-counted-twice RC 0 SETUP "${C_SETUP}"
+  CMD "${X} -q in.cut.exr --lights in.l.json --lights-out ok.json --bake -o ok.exr && probe-range --json ok.exr > ok.r.json && probe-render-sphere ok.exr --lights ok.json --validate --json --validate-samples 20000"
+  STDERR "\"ok.json\": a baked sun skipped \\(the map holds it\\)"
+  STDOUT "\"overlapping_lights\":\\[\\]"
+  CHECK "test \"$(jq '.horizontal_illuminance_lux.lights' ok.json)\" = 0 && ${REL} $(jq '.horizontal_illuminance_lux.total' ok.json) $(${C_RANGE_H} ok.r.json) 0.001")
 cli_test(compensate.bake-no-sun RC 0 SETUP "${C_SKY} --no-sun --sun-elevation 30 > /dev/null && ${C_CUT}"
   CMD "${X} in.cut.exr --bake -o ok.exr" STDERR "\"ok.exr\": nothing baked \\(no sun: the lights document has no lights: nothing to compensate\\). the output is the cut map"
   STDOUT "\n  no-sun: the lights document has no lights: nothing to compensate\n  nothing baked")

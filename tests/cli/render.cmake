@@ -32,7 +32,7 @@ cli_test(render.validate-sun-in-map RC 0 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr
 # after agree within 1 %.
 cli_test(render.validate-extracted RC 0 SETUP "${RS_CUT}"
   CMD "${RS} in-sky.exr --validate --validate-samples 200000 --json > ok-before.json && ${RS} in-cut.exr --lights in-lights.json --validate --validate-samples 200000 --json > ok-after.json && ${RS} in-cut.exr --lights in-lights.json --validate --validate-samples 200000 --sun-radius-deg 0.27 --sampling bsdf --json"
-  STDOUT "^{\"file\":\"in-cut.exr\".*\"points\":\\[{\"point\":\"sphere-top\".*\"pass\":true},{\"point\":\"ground\".*\"pass\":true}\\],\"pass\":true}\n$"
+  STDOUT "^{\"file\":\"in-cut.exr\".*\"points\":\\[{\"point\":\"sphere-top\".*\"pass\":true},{\"point\":\"ground\".*\"pass\":true}\\],\"overlapping_lights\":\\[\\],\"pass\":true}\n$"
   CHECK "grep -q '\"pass\":true}$' ok-before.json && grep -q '\"pass\":true}$' ok-after.json && sh ${CMAKE_CURRENT_SOURCE_DIR}/rel.sh $(${RS_MC} ok-before.json) $(${RS_MC} ok-after.json) 0.01")
 # A tolerance no Monte Carlo estimate meets: exit 1 after printing the table.
 cli_test(render.validate-fails RC 1 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --validate --validate-samples 1000 --tolerance 1e-12"
@@ -123,3 +123,9 @@ endforeach()
 cli_test(render.interrupted-stdin RC 0 SETUP "${RS_SKY}"
   CMD "STDIN_FILE=in-sky.exr TMPDIR=. sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupted.sh TERM '^probe-stdin' ${RS} - -o ok.exr -q"
   STDOUT "^status 143\nnothing left\n$" STDERR "^(Terminated)?\n*$")
+
+# --validate checks the rig too: lights given with the uncut probe (its sun still in the map) are
+# counted twice, and it says so.
+cli_test(render.validate-warns-overlap RC 0
+  CMD "probe-sky -q --width 256 --sun-elevation 35 -o in.exr > /dev/null && probe-sun-extract -q in.exr --lights-out in.l.json > /dev/null && probe-render-sphere in.exr --lights in.l.json --validate --validate-samples 2000"
+  STDERR "light 1 \\([0-9.]+ lx\\) lies where the map still holds a source \\([0-9.]+ lx within 2° of it\\): it is counted twice")

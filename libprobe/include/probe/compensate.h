@@ -102,7 +102,8 @@ struct Compensation {
 // The decision for doc's sun (or options.light) against a sky of sky_horizontal_lux (the cut
 // map's upper hemisphere, lx). Throws UsageError for an options.light out of range, and
 // DataError naming lights_path when force has nothing it can scale: no light of kind "sun", a
-// light at or below the horizon, or a light without illuminance.
+// light at or below the horizon, or a light without illuminance. Baked lights (in the map
+// already) are never the sun it looks for; options.light naming one is a UsageError.
 Compensation decide_compensation(const LightsDocument& doc, double sky_horizontal_lux,
                                  const CompensateOptions& options, const std::string& lights_path);
 

@@ -34,6 +34,9 @@ struct Light {
   int pixels = 0;
   double peak_nits = 0.0;
   bool saturated = false;
+  // In the map already (probe-compensate --bake): kept for what it was, never a live light. Every
+  // consumer skips it, and it adds nothing to lights_horizontal_lux(). Written only when true.
+  bool baked = false;
   nlohmann::ordered_json extra = nlohmann::ordered_json::object();  // keys we do not model
 
   // Horizontal illuminance it adds: E⊥ · sin(elevation), 0 below the horizon (DESIGN §4).
@@ -58,7 +61,7 @@ struct LightsDocument {
   nlohmann::ordered_json history = nlohmann::ordered_json::array();
   nlohmann::ordered_json extra = nlohmann::ordered_json::object();
 
-  double lights_horizontal_lux() const;
+  double lights_horizontal_lux() const;  // of the live (not baked) lights
   // Adds {"tool", "version", "args"} (and any fields of `details`) to history.
   void append_history(const std::string& tool, const std::vector<std::string>& args,
                       const nlohmann::ordered_json& details = nlohmann::ordered_json::object());

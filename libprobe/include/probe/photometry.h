@@ -69,6 +69,14 @@ class PhotometryPass {
   double sum_l_ = 0, sum_omega_ = 0, sum_l_up_ = 0, sum_omega_up_ = 0;
 };
 
+// What a map holds around direction d (world, unit) beyond its surroundings: ∫ (Y − Y_ring)
+// max(0, n·d) dΩ over the pixels within cone_deg of d, Y_ring the mean luminance of the ring from
+// cone_deg to 2·cone_deg (pixel units; × K for lux on a surface facing d). A source the map still
+// holds there (an uncut or baked sun) stands out; smooth sky gives about 0. Masked pixels count
+// for nothing.
+double excess_illuminance_in_cone(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
+                                  const Vec3& d, double cone_deg);
+
 // One whole-image pass (convenience for in-memory images).
 PhotometryPass measure(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
                        std::optional<Vec3> normal = std::nullopt);

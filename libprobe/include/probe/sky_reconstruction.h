@@ -21,7 +21,7 @@
 
 namespace probe {
 
-// The index of the brightest light of kind "sun" in the document, or -1.
+// The index of the brightest live (not baked) light of kind "sun" in the document, or -1.
 int find_sun(const LightsDocument& doc);
 
 // The sun the solar position puts into the map (capture's position turned by its orientation),
