@@ -37,7 +37,7 @@ struct Options {
   std::optional<std::string> place, lat, lon, time, tz;
   std::optional<double> elevation_m;
   std::optional<double> zenith_luminance, sky_illuminance;
-  std::string ies_sky = "clear";
+  std::optional<std::string> ies_sky;  // default: ies_condition_of(the model)
   std::optional<double> sun_illuminance;
   bool no_sun = false;
   std::optional<double> sun_diameter_deg;
@@ -157,7 +157,11 @@ int run_sky(const Options& o) {
   spec.ground_albedo = o.ground_albedo;
   spec.nits_per_unit = o.nits_per_unit;
   spec.threads = c.threads;
-  const IesSky ies = ies_condition(o.ies_sky);
+  // The absolute scales follow the sky's type unless --ies-sky says otherwise: an overcast type
+  // gets RP-21's overcast sky and no direct sun (--sun-illuminance gives it one).
+  const IesSky ies = o.ies_sky ? ies_condition(*o.ies_sky) : ies_condition_of(spec.sky);
+  const std::string ies_name(ies_condition_name(ies));
+  const std::string daylight_rule = o.ies_sky ? "--ies-sky" : "the model's type (" + spec.sky.name() + ")";
   DaylightOptions dl;
   dl.day_of_year = doy;
   // Why Kasten–Young: RP-21's secant air mass diverges towards the horizon; KY 1989 stays finite.
@@ -169,7 +173,7 @@ int run_sky(const Options& o) {
     scale_rule = "--zenith-luminance";
   } else {
     const double e_sky = o.sky_illuminance ? *o.sky_illuminance : ies_sky_horizontal_lux(ies, alpha);
-    scale_rule = o.sky_illuminance ? "--sky-illuminance" : "IES RP-21 " + o.ies_sky + " sky illuminance";
+    scale_rule = o.sky_illuminance ? "--sky-illuminance" : "IES RP-21 " + ies_name + " sky illuminance";
     spec.zenith_luminance_nits = factor > 0.0 ? e_sky / factor : 0.0;
   }
   const double e_dn = o.no_sun ? 0.0 : o.sun_illuminance ? *o.sun_illuminance : ies_direct_normal_lux(ies, alpha, dl);
@@ -231,6 +235,12 @@ int run_sky(const Options& o) {
   json truth;
   truth["model"] = spec.sky.name();
   truth["scale_rule"] = scale_rule;
+  truth["daylight"] = ies_name;
+  truth["daylight_rule"] = daylight_rule;
+  truth["sun_rule"] = o.no_sun              ? std::string("--no-sun")
+                      : o.sun_illuminance ? std::string("--sun-illuminance")
+                      : e_dn > 0.0        ? "IES RP-21 " + ies_name + " direct normal illuminance"
+                                          : "none: RP-21's " + ies_name + " sky has no direct sun";
   truth["zenith_luminance_nits"] = spec.zenith_luminance_nits;
   truth["horizontal_factor_sr"] = t.horizontal_factor_sr;
   truth["sky_horizontal_lux"] = t.sky_horizontal_lux;
@@ -312,9 +322,8 @@ int main(int argc, char** argv) {
   auto* si = app.add_option("--sky-illuminance", o.sky_illuminance, "Sky scale: horizontal sky illuminance (lx)");
   zl->excludes(si);
   app.add_option("--ies-sky", o.ies_sky,
-                 "IES RP-21 condition for the default scales: clear, partly-cloudy or overcast")
-      ->check(CLI::IsMember({"clear", "partly-cloudy", "overcast"}))
-      ->capture_default_str();
+                 "IES RP-21 condition for the default scales: clear, partly-cloudy or overcast (default: the model's type)")
+      ->check(CLI::IsMember({"clear", "partly-cloudy", "overcast"}));
   auto* su = app.add_option("--sun-illuminance", o.sun_illuminance, "Direct normal illuminance of the sun (lx)");
   app.add_flag("--no-sun", o.no_sun, "No sun disk")->excludes(su);
   auto* sd = app.add_option("--sun-diameter-deg", o.sun_diameter_deg, "Angular diameter of the sun (default 0.533)");

@@ -171,4 +171,27 @@ double sun_disk_luminance_nits(double direct_normal_lux, double angular_radius_r
   return direct_normal_lux / (kPi * s * s);
 }
 
+IesSky ies_condition_of(const SkySpec& sky) {
+  switch (sky.kind) {
+    case SkyKind::kCieGeneral:
+      // CIE S 011/E:2003 Table 1: types 1–5 overcast, 6–10 partly cloudy, 11–15 clear.
+      if (sky.cie_type == 0) return IesSky::kClear;
+      return sky.cie_type <= 5 ? IesSky::kOvercast : sky.cie_type <= 10 ? IesSky::kPartlyCloudy : IesSky::kClear;
+    case SkyKind::kCie1973Clear: return IesSky::kClear;
+    case SkyKind::kCieOvercast: return IesSky::kOvercast;
+    case SkyKind::kIesPartlyCloudy:
+    case SkyKind::kRadianceIntermediate: return IesSky::kPartlyCloudy;
+    case SkyKind::kPerez:
+      // Perez, Ineichen, Seals, Michalsky & Stewart 1990, Table 1: the clearness bins.
+      return sky.perez_epsilon < 1.065 ? IesSky::kOvercast
+             : sky.perez_epsilon >= 4.5 ? IesSky::kClear
+                                        : IesSky::kPartlyCloudy;
+  }
+  return IesSky::kClear;
+}
+
+std::string_view ies_condition_name(IesSky sky) {
+  return sky == IesSky::kClear ? "clear" : sky == IesSky::kPartlyCloudy ? "partly-cloudy" : "overcast";
+}
+
 }  // namespace probe

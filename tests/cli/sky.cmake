@@ -118,3 +118,17 @@ cli_test(sky.local-time-needs-tz RC 64 CMD "${S} --lat 53 --lon 34 --time 2024-0
 cli_test(sky.unknown-place RC 64 CMD "${S} --place Nowhereville --time 2024-06-01T12:00 -o x.exr"
   STDERR "no place \"Nowhereville\"")
 cli_test(sky.missing-local-time RC 64 CMD "${S} --place Berlin --time 2024-03-31T02:30 -o x.exr" STDERR "does not exist in Europe/Berlin")
+# The daylight follows the sky's type: an overcast type gets RP-21's overcast sky (0.3 + 21 sin α
+# klx) and no sun unless asked for. Regression: cie:1 got a 102 klx clear-sky sun.
+cli_test(sky.overcast-type-has-no-sun RC 0
+  CMD "${S} -q --model cie:1 --sun-elevation 40 --width 256 -o s.exr --truth t.json > /dev/null"
+  CHECK "test \"$(jq -c '[(.lights | length), .truth.daylight, .truth.daylight_rule, .truth.sun_rule]' t.json)\" = '[0,\"overcast\",\"the model'\"'\"'s type (cie:1)\",\"none: RP-21'\"'\"'s overcast sky has no direct sun\"]' && ${REL} $(jq .truth.sky_horizontal_lux t.json) 13798.5 0.001")
+cli_test(sky.overcast-type-sun-on-request RC 0
+  CMD "${S} -q --model cie:3 --sun-elevation 40 --sun-illuminance 5000 --width 256 -o s.exr --truth t.json > /dev/null"
+  CHECK "${REL} $(jq '.lights[0].illuminance_lux' t.json) 5000 1e-9 && test \"$(jq -r .truth.sun_rule t.json)\" = --sun-illuminance")
+cli_test(sky.partly-cloudy-type RC 0
+  CMD "${S} -q --model cie:8 --sun-elevation 40 --width 256 -o s.exr --truth t.json > /dev/null"
+  CHECK "test $(jq -r .truth.daylight t.json) = partly-cloudy && ${REL} $(jq .truth.sun_direct_normal_lux t.json) 36796 0.001")
+cli_test(sky.ies-sky-overrides-the-type RC 0
+  CMD "${S} -q --model cie:1 --ies-sky clear --sun-elevation 40 --width 256 -o s.exr --truth t.json > /dev/null"
+  CHECK "test $(jq -r .truth.daylight_rule t.json) = --ies-sky && ${REL} $(jq .truth.sun_direct_normal_lux t.json) 91992 0.001")

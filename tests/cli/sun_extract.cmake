@@ -75,7 +75,7 @@ cli_test(sun-extract.sky-round-trip RC 0
   CMD "${SKY_1K} --model cie:11 --sun-elevation 40 --sun-azimuth 123 && ${X} --json in.exr > ok.json"
   CHECK "${SUN_AT} ok.json 123 40 0.088 && ${REL} $(${GET_SUN_E}) $(${GET_EDN}) 0.005")
 cli_test(sun-extract.sky-low-sun-on-the-seam RC 0
-  CMD "${SKY_1K} --model cie:8 --sun-elevation 6 --sun-azimuth 180 && ${X} --json in.exr > ok.json"
+  CMD "${SKY_1K} --model cie:8 --ies-sky clear --sun-elevation 6 --sun-azimuth 180 && ${X} --json in.exr > ok.json"
   CHECK "${SUN_AT} ok.json 180 6 0.088 && ${REL} $(${GET_SUN_E}) $(${GET_EDN}) 0.005 && grep -q '\"sources_found\":1,' ok.json")
 # Energy through the files: probe-range of the cut map + the lights = probe-range of the input.
 cli_test(sun-extract.energy-through-files RC 0

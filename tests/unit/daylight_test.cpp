@@ -144,5 +144,20 @@ TEST(Daylight, IesSkySpecsPairTheDistributions) {
   EXPECT_EQ(ies_sky_spec(IesSky::kOvercast).name(), "cie-overcast");
 }
 
+// CIE S 011 Table 1's groups and Perez 1990's clearness bins, at and around their edges.
+TEST(Daylight, TheConditionFollowsTheSkyType) {
+  for (int t = 1; t <= 15; ++t)
+    EXPECT_EQ(ies_condition_of(SkySpec::cie_standard(t)),
+              t <= 5 ? IesSky::kOvercast : t <= 10 ? IesSky::kPartlyCloudy : IesSky::kClear) << t;
+  EXPECT_EQ(ies_condition_of(SkySpec::simple(SkyKind::kCieOvercast)), IesSky::kOvercast);
+  EXPECT_EQ(ies_condition_of(SkySpec::simple(SkyKind::kCie1973Clear)), IesSky::kClear);
+  EXPECT_EQ(ies_condition_of(SkySpec::simple(SkyKind::kIesPartlyCloudy)), IesSky::kPartlyCloudy);
+  EXPECT_EQ(ies_condition_of(SkySpec::perez(1.0, 0.2)), IesSky::kOvercast);
+  EXPECT_EQ(ies_condition_of(SkySpec::perez(1.065, 0.2)), IesSky::kPartlyCloudy);
+  EXPECT_EQ(ies_condition_of(SkySpec::perez(4.49, 0.2)), IesSky::kPartlyCloudy);
+  EXPECT_EQ(ies_condition_of(SkySpec::perez(4.5, 0.2)), IesSky::kClear);
+  EXPECT_EQ(ies_condition_name(IesSky::kPartlyCloudy), "partly-cloudy");
+}
+
 }  // namespace
 }  // namespace probe

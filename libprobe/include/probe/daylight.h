@@ -6,6 +6,7 @@
 #include "probe/sky_model.h"
 
 #include <optional>
+#include <string_view>
 
 namespace probe {
 
@@ -54,6 +55,15 @@ double ies_sun_sky_ratio(IesSky sky, double solar_altitude_rad, const DaylightOp
 // The relative distribution RP-21 pairs with each condition: CIE 1973 clear, IES partly cloudy,
 // CIE overcast.
 SkySpec ies_sky_spec(IesSky sky);
+
+// The RP-21 condition a sky distribution describes, for absolute scales that follow the sky:
+// overcast for CIE S 011 types 1–5, the CIE overcast sky and Perez ε < 1.065 (its overcast
+// clearness bin); clear for types 11–15, the CIE 1973 clear sky and Perez ε ≥ 4.5 (its clear
+// bins 7–8); partly cloudy for types 6–10, RP-21's own partly cloudy sky, Radiance's
+// intermediate sky and the Perez bins between. Custom CIE coefficients say nothing of the
+// weather: clear (RP-21's sunny default).
+IesSky ies_condition_of(const SkySpec& sky);
+std::string_view ies_condition_name(IesSky sky);  // "clear", "partly-cloudy", "overcast"
 
 // All of the above at once.
 struct IesDaylight {
