@@ -310,9 +310,6 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
     return false;
   };
   auto compact = [&](const CutSource& c) { return c.spread_deg <= kSunSpreadMaxDeg && !part_of_area(c); };
-  auto share = [&](const CutSource& c) {
-    return sky_horizontal_lux > 0.0 ? c.light.illuminance_lux / sky_horizontal_lux : INFINITY;
-  };
   // The candidate: the strongest compact source above the horizon, a saturated one first (the
   // clip is direct evidence, and what the camera kept of a clipped sun may be less than a piece
   // of bright sky gives). If it fails a test there is no sun: the sun, when a probe shows it, is
@@ -334,7 +331,8 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
         candidate = static_cast<int>(n);
     if (candidate >= 0) break;
   }
-  for (int n = candidate; n >= 0; n = -1) {
+  if (candidate >= 0) {
+    const int n = candidate;
     const CutSource& c = s[n];
     const bool sat = c.light.saturated;
     const double r = std::max(c.colour[0], 1e-12);
@@ -345,7 +343,7 @@ void classify_sources(std::vector<CutSource>* sources, double sky_horizontal_lux
                                        s[m].light.peak_nits >= 0.5 * c.light.peak_nits))
         next = std::max(next, s[m].light.illuminance_lux);
     const double dominance = next > 0.0 ? c.light.illuminance_lux / next : INFINITY;
-    const double prominence = share(c);
+    const double prominence = sky_horizontal_lux > 0.0 ? c.light.illuminance_lux / sky_horizontal_lux : INFINITY;
     const std::string what = sat ? "the strongest saturated compact source above the horizon "
                                  : "the strongest compact source above the horizon ";
     if (!sat && (blue > kSunBlueMax || green > kSunBlueMax))
