@@ -143,6 +143,11 @@ int run_extract(Options& o) {
   if (res.sun_sky_ratio > 0.0) details["sun_sky_ratio"] = round6(res.sun_sky_ratio);
   doc.append_history("probe-sun-extract", cli::command_line(), details);
 
+  // How the cut map was written: "patched" (the input's chunks copied, the cut ones re-encoded),
+  // "whole" (with why), or "none" (no -o).
+  struct {
+    std::string mode = "none", reason, compression;
+  } write;
   if (image_out) {
     img.meta.layout = std::string(layout_name(layout.kind()));
     img.meta.orientation_deg = orientation;
@@ -152,21 +157,37 @@ int run_extract(Options& o) {
     // chunks holding cut pixels re-encoded; the rest is copied compressed (16k: a file copy
     // instead of seconds of compression), and every untouched pixel and attribute stays as it was.
     const bool exr_out = o.output == "-" || extension_of(o.output) == "exr";
-    bool patched = false;
-    if (exr_out && o.input != "-" && img.meta.format == "openexr" && !o.float_out && !o.compression) {
+    if (!exr_out) write.reason = "the output is not EXR";
+    else if (o.input == "-") write.reason = "the input is standard input";
+    else if (img.meta.format != "openexr") write.reason = "the input is not EXR";
+    else if (o.float_out) write.reason = "--float";
+    else if (o.compression) write.reason = "--compression";
+    else {
       std::vector<int> rows;
       for (const auto& s : res.sources)
         for (auto p : s.pixels) rows.push_back(static_cast<int>(p / layout.width()));
-      patched = write_exr_patched(image_out->temp_path(), o.input, img, rows);
-      if (patched) cli::note("\"" + o.output + "\": the input's chunks copied, " + "only those with cut pixels re-encoded");
+      if (write_exr_patched(image_out->temp_path(), o.input, img, rows, &write.reason)) {
+        write.mode = "patched";
+        write.compression = img.meta.compression;
+        cli::note("\"" + o.output + "\": the input's chunks copied, only those with cut pixels re-encoded");
+      }
     }
-    if (!patched) {
+    if (write.mode != "patched") {
+      write.mode = "whole";
       WriteOptions wo;
       // Why the input's precision by default: the cut map is the probe minus a few pixels;
       // writing a float input as half would lose more than the cut changes.
       wo.half = !o.float_out && img.meta.pixel_type != "float";
-      wo.compression = o.compression.value_or(img.meta.format == "openexr" && !img.meta.compression.empty()
-                                                  ? img.meta.compression : "zip");
+      // Why not a lossy input's compression: it would change every pixel the cut left alone
+      // and round the cut ones, so the map would no longer balance the lights' energy.
+      wo.compression = o.compression.value_or(exr_rewrite_compression(img.meta));
+      if (exr_out) {
+        write.compression = wo.compression;
+        cli::note("\"" + o.output + "\": the whole image written (" + write.reason + ")");
+      }
+      if (exr_out && !o.compression && img.meta.format == "openexr" && wo.compression != img.meta.compression)
+        cli::note("\"" + o.output + "\": written with " + wo.compression + ", not the input's lossy " +
+                  img.meta.compression + " (--compression " + img.meta.compression + " keeps it)");
       for (const auto& n : write_image(*image_out, img, wo)) cli::note("\"" + o.output + "\": " + n);
     }
   }
@@ -184,6 +205,9 @@ int run_extract(Options& o) {
     j["file"] = o.input;
     j["output"] = o.output;
     j["lights_out"] = o.lights_out;
+    j["output_write"] = write.mode;
+    j["output_write_reason"] = write.mode == "whole" ? write.reason : "";
+    j["output_compression"] = write.compression;
     j["layout"] = doc.probe.layout;
     j["width"] = layout.width();
     j["height"] = layout.height();
@@ -292,7 +316,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--float", o.float_out, "EXR: 32-bit float channels (default: the input's precision)");
   app.add_option("--compression", o.compression,
-                 "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab (default: the input's, else zip)");
+                 "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab (default: the input's when "
+                 "lossless, else zip)");
   cli::add_common_options(app, o.common,
                           cli::kIoOptions | cli::kProbeOptions | cli::kPhotometryOptions | cli::kReportOptions);
   return cli::run(app, argc, argv, [&] { return run_extract(o); });

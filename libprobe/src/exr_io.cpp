@@ -300,6 +300,21 @@ int exr_strip_rows(int block, int width) {
   return std::min(std::max(64, 8 * block), cap);
 }
 
+bool exr_compression_exact(const std::string& compression, const std::string& pixel_type) {
+  if (compression == "none" || compression == "rle" || compression == "zips" || compression == "zip" ||
+      compression == "piz")
+    return true;
+  if (compression == "pxr24") return pixel_type == "half";
+  if (compression == "b44" || compression == "b44a") return pixel_type == "float";
+  return false;
+}
+
+std::string exr_rewrite_compression(const ImageMeta& meta) {
+  if (meta.format == "openexr" && exr_compression_exact(meta.compression, meta.pixel_type))
+    return meta.compression;
+  return "zip";
+}
+
 bool looks_like_exr(const unsigned char* head, std::size_t n) {
   return n >= 4 && head[0] == 0x76 && head[1] == 0x2f && head[2] == 0x31 && head[3] == 0x01;
 }

@@ -52,7 +52,7 @@ cli_test(sun-extract.cut-has-no-sun RC 0
   STDOUT "\"nits_rule\":\"file-probe:nitsPerUnit\""
   CHECK "! grep -q '\"kind\":\"sun\"' ok.json")
 cli_test(sun-extract.json RC 0 CMD "${X} --json ${SAMPLE}"
-  STDOUT "^{\"file\":\"[^\"]*rooitou_park_1k.hdr\",\"output\":\"\",\"lights_out\":\"\",\"layout\":\"latlong\",\"width\":1024,\"height\":512,\"nits_per_unit\":179\\.0,\"nits_rule\":\"default-179\",.*\"clipped\":false,\"sources_found\":[0-9]+,\"lights\":\\[{\"kind\":\"sun\",\"azimuth_deg\":35\\.9[0-9]*,\"elevation_deg\":10\\.5[0-9]*,\"illuminance_lux\":[0-9.e+]+,\"horizontal_illuminance_lux\":[0-9.e+]+,\"pixels\":[0-9]+,\"angular_radius_deg\":[0-9.e+]+,\"spread_deg\":[0-9.e+]+,\"peak_nits\":[0-9.e+]+,\"saturated\":false,\"kind_reason\":\"[^\"]+\",\"compass_azimuth_deg\":35\\.9[0-9]*}\\],\"horizontal_illuminance_lux\":{\"original\":354\\.[0-9]*,\"sky\":[0-9.e+]+,\"lights\":[0-9.e+]+,\"total\":354\\.[0-9]*},\"sun_sky_ratio\":[0-9.e+]+,\"segments\":\\[{\"azimuth_deg\":\\[-180\\.0,-135\\.0\\],\"elevation_deg\":\\[0\\.0,45\\.0\\],\"mean_nits\":[^\n]*}\\]}\n$")
+  STDOUT "^{\"file\":\"[^\"]*rooitou_park_1k.hdr\",\"output\":\"\",\"lights_out\":\"\",\"output_write\":\"none\",\"output_write_reason\":\"\",\"output_compression\":\"\",\"layout\":\"latlong\",\"width\":1024,\"height\":512,\"nits_per_unit\":179\\.0,\"nits_rule\":\"default-179\",.*\"clipped\":false,\"sources_found\":[0-9]+,\"lights\":\\[{\"kind\":\"sun\",\"azimuth_deg\":35\\.9[0-9]*,\"elevation_deg\":10\\.5[0-9]*,\"illuminance_lux\":[0-9.e+]+,\"horizontal_illuminance_lux\":[0-9.e+]+,\"pixels\":[0-9]+,\"angular_radius_deg\":[0-9.e+]+,\"spread_deg\":[0-9.e+]+,\"peak_nits\":[0-9.e+]+,\"saturated\":false,\"kind_reason\":\"[^\"]+\",\"compass_azimuth_deg\":35\\.9[0-9]*}\\],\"horizontal_illuminance_lux\":{\"original\":354\\.[0-9]*,\"sky\":[0-9.e+]+,\"lights\":[0-9.e+]+,\"total\":354\\.[0-9]*},\"sun_sky_ratio\":[0-9.e+]+,\"segments\":\\[{\"azimuth_deg\":\\[-180\\.0,-135\\.0\\],\"elevation_deg\":\\[0\\.0,45\\.0\\],\"mean_nits\":[^\n]*}\\]}\n$")
 # Orientation turns the compass azimuth only.
 cli_test(sun-extract.orientation RC 0 CMD "${X} --json --orientation 100 ${SAMPLE}"
   STDOUT "\"orientation_deg\":100\\.0.*\"azimuth_deg\":35\\.9[0-9]*,.*\"compass_azimuth_deg\":135\\.9")
@@ -81,6 +81,28 @@ cli_test(sun-extract.sky-low-sun-on-the-seam RC 0
 cli_test(sun-extract.energy-through-files RC 0
   CMD "${SKY_1K} --model cie:13 --sun-elevation 25 --sun-azimuth -60 && ${X} --json in.exr -o ok.exr > ok.json && probe-range --json in.exr > ok.a.json && probe-range --json ok.exr > ok.b.json"
   CHECK "${REL} $(awk -v a=$(${GET_RANGE_H} ok.b.json) -v b=$(${GET_LIGHTS_H}) 'BEGIN{print a + b}') $(${GET_RANGE_H} ok.a.json) 0.001")
+# How the cut map is written (man page, EXR OUTPUT). Regression: every DWAB input (Blender's
+# default) was refused with "cannot decode EXR chunk 0" (exit 65). A lossy input is written
+# whole, in zip, and its cut map still balances the lights (0.1 %, as above). Why the clip: dwab
+# keeps R, G, B as half, and a sun above 65504 would not survive it.
+set(SKY_DWAB "probe-sky -q --width 512 --model cie:12 --sun-elevation 35 --clip 20000 -o ok.sky.exr && probe-convert -q ok.sky.exr --compression dwab -o in.exr")
+cli_test(sun-extract.lossy-input-written-whole RC 0
+  CMD "${SKY_DWAB} && ${X} --json in.exr -o ok.exr > ok.json && probe-range --json in.exr > ok.a.json && probe-range --json ok.exr > ok.b.json"
+  CHECK "grep -q '\"output_write\":\"whole\",\"output_write_reason\":\"the input.s dwab compression is lossy for its half channels[^\"]*\",\"output_compression\":\"zip\"' ok.json && grep -q '\"compression\":\"zip\"' ok.b.json && ${REL} $(awk -v a=$(${GET_RANGE_H} ok.b.json) -v b=$(${GET_LIGHTS_H}) 'BEGIN{print a + b}') $(${GET_RANGE_H} ok.a.json) 0.001")
+cli_test(sun-extract.lossy-compression-asked RC 0
+  CMD "${SKY_DWAB} && ${X} -v --json in.exr --compression dwab -o ok.exr"
+  STDOUT "\"output_write\":\"whole\",\"output_write_reason\":\"--compression\",\"output_compression\":\"dwab\""
+  STDERR "the whole image written [(]--compression[)]")
+cli_test(sun-extract.lossless-input-patched RC 0
+  CMD "${SKY_DWAB} && probe-convert -q in.exr --compression piz -o in.piz.exr && ${X} -v --json in.piz.exr -o ok.exr"
+  STDOUT "\"output_write\":\"patched\",\"output_write_reason\":\"\",\"output_compression\":\"piz\""
+  STDERR "only those with cut pixels re-encoded")
+cli_test(sun-extract.tiled-input-written-whole RC 0
+  CMD "${SKY_DWAB} && oiiotool in.exr --tile 64 64 --compression piz -o in.tiled.exr && ${X} --json in.tiled.exr -o ok.exr"
+  STDOUT "\"output_write\":\"whole\",\"output_write_reason\":\"the input is tiled, not scanline\",\"output_compression\":\"piz\"")
+cli_test(sun-extract.hdr-output-whole RC 0
+  CMD "${X} --json ${SAMPLE} -o ok.hdr"
+  STDOUT "\"output_write\":\"whole\",\"output_write_reason\":\"the output is not EXR\",\"output_compression\":\"\"")
 # Another layout, straight from probe-sky: the sun at a cube corner, seen by three faces (faces
 # of 256: a quarter pixel is 0.088° at a face's centre, less at its corners).
 cli_test(sun-extract.sky-cube-corner RC 0

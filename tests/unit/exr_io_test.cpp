@@ -13,6 +13,7 @@
 #include <ImfTiledOutputFile.h>
 #include <ImfStringAttribute.h>
 
+#include <Imath/half.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -151,6 +152,58 @@ TEST(ExrIo, LuminanceOnlyGivesGrey) {
   Image img = read_all(*src);
   EXPECT_EQ(img.at(0, 1, 1), 3.0f);
   EXPECT_EQ(img.at(2, 1, 1), 3.0f);
+}
+
+// exr_compression_exact's claims, measured: every compression and precision, written by OpenEXR
+// and read back, is bit-exact exactly when the predicate says so.
+TEST(ExrIo, CompressionExactnessMatchesAWriteAndReadBack) {
+  const std::string dir = probe::testing::test_dir();
+  Image img(64, 64);
+  // Noise over 12 stops with full mantissas: no lossy codec keeps all of it.
+  std::uint32_t state = 12345u;
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        state = state * 1664525u + 1013904223u;
+        const float v = std::ldexp(1.0f + (state >> 8) / 16777216.0f, static_cast<int>(state % 12) - 6);
+        img.at(c, x, y) = static_cast<float>(Imath::half(v));  // representable in either type
+      }
+  for (const char* comp : {"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"})
+    for (bool half : {true, false}) {
+      Image in = img;
+      if (!half)  // float: use the bits half cannot hold
+        for (int i = 0; i < 64 * 64; ++i) in.plane(0)[i] *= 1.0f + 1e-6f * static_cast<float>(i % 97);
+      const std::string f = dir + "/" + comp + (half ? "_h" : "_f") + ".exr";
+      WriteOptions opt;
+      opt.half = half;
+      opt.compression = comp;
+      write_exr(f, in, opt);
+      auto src = open_exr(f);
+      const Image back = read_all(*src);
+      bool same = true;
+      for (int c = 0; c < 3 && same; ++c)
+        for (int i = 0; i < 64 * 64 && same; ++i) same = back.plane(c)[i] == in.plane(c)[i];
+      EXPECT_EQ(same, exr_compression_exact(comp, half ? "half" : "float")) << comp << (half ? " half" : " float");
+    }
+}
+
+TEST(ExrIo, RewriteCompressionIsTheInputsWhenExactElseZip) {
+  ImageMeta m;
+  m.format = "openexr";
+  m.pixel_type = "half";
+  m.compression = "piz";
+  EXPECT_EQ(exr_rewrite_compression(m), "piz");
+  m.compression = "dwab";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
+  m.compression = "b44";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
+  m.pixel_type = "float";
+  EXPECT_EQ(exr_rewrite_compression(m), "b44");
+  m.compression = "pxr24";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
+  m.format = "rgbe";  // Radiance "rle" is not EXR's
+  m.compression = "rle";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
 }
 
 TEST(ExrIo, TruncatedFileIsDataError) {

@@ -140,5 +140,56 @@ TEST_F(ExrPatch, RefusesSourcesItCannotPatch) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// Regression: a DWAB source (Blender's default) made write_exr_patched throw "cannot decode EXR
+// chunk 0"; lossy sources are now declined, with the reason, so the caller writes the whole image.
+TEST_F(ExrPatch, DeclinesLossyCompressionsWithTheReason) {
+  const struct {
+    Imf::Compression compression;
+    bool half;
+    const char* why;
+  } cases[] = {{Imf::DWAB_COMPRESSION, true, "dwab compression is lossy for its half channels"},
+               {Imf::DWAA_COMPRESSION, false, "dwaa compression is lossy for its float channels"},
+               {Imf::B44_COMPRESSION, true, "b44 compression is lossy"},
+               {Imf::B44A_COMPRESSION, true, "b44a compression is lossy"},
+               {Imf::PXR24_COMPRESSION, false, "pxr24 compression is lossy for its float channels"}};
+  for (const auto& k : cases) {
+    const std::string src = path("lossy.exr"), out = path("out.exr");
+    write_source(src, 64, 64, k.compression, k.half);
+    auto in = open_exr(src);
+    Image img = read_all(*in);
+    img.at(0, 3, 3) = 0.0f;
+    std::string why;
+    EXPECT_FALSE(write_exr_patched(out, src, img, {3}, &why)) << k.why;
+    EXPECT_NE(why.find(k.why), std::string::npos) << why;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+// The exact ones are patched, the changed pixel taking its new value (pxr24 on half too); b44 on
+// float is exact, but a chunk re-encoded through the core library read back wrong (6.875 for
+// 5.5 in a float R channel), so b44 is declined.
+TEST_F(ExrPatch, PatchesExactCompressions) {
+  std::string why;
+  write_source(path("b44.exr"), 64, 64, Imf::B44_COMPRESSION, false);
+  auto b44 = open_exr(path("b44.exr"));
+  EXPECT_FALSE(write_exr_patched(path("out.exr"), path("b44.exr"), read_all(*b44), {40}, &why));
+  EXPECT_NE(why.find("b44 chunks are not re-encoded"), std::string::npos) << why;
+  for (auto [compression, half] : {std::pair{Imf::PXR24_COMPRESSION, true}, std::pair{Imf::NO_COMPRESSION, false},
+                                   std::pair{Imf::PIZ_COMPRESSION, true}, std::pair{Imf::RLE_COMPRESSION, false},
+                                   std::pair{Imf::ZIPS_COMPRESSION, true}, std::pair{Imf::PIZ_COMPRESSION, false}}) {
+    const std::string src = path("exact.exr"), out = path("out.exr");
+    write_source(src, 64, 64, compression, half);
+    auto in = open_exr(src);
+    Image img = read_all(*in);
+    img.at(1, 5, 40) = 0.25f;
+    ASSERT_TRUE(write_exr_patched(out, src, img, {40}, &why)) << why;
+    auto back_src = open_exr(out);
+    const Image back = read_all(*back_src);
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < 64 * 64; ++i) ASSERT_EQ(back.plane(c)[i], img.plane(c)[i]) << compression << " " << i;
+    std::filesystem::remove(out);
+  }
+}
+
 }  // namespace
 }  // namespace probe
