@@ -19,3 +19,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
 endif()
 # Packaging checks: version agreement with debian/changelog, vendored data against its source.
 add_subdirectory(packaging)
+# A test helper (not installed): every EXR variant of a probe, for the library run.
+add_executable(exr_variants helpers/exr_variants.cpp)
+target_link_libraries(exr_variants PRIVATE OpenEXR::OpenEXR)

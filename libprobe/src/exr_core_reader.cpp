@@ -236,6 +236,8 @@ bool ExrCoreReader::configure(const ImageMeta& meta) {
   // The scanline layout of an inflated chunk: for each line, each channel in the file's
   // (alphabetical) order, width samples of 2 (half) or 4 (float, uint) bytes.
   const char* wanted[3] = {"R", "G", "B"};
+  // Luminance/chroma (Y, RY, BY) needs OpenEXR's conversion to RGB: left to the C++ path.
+  if (!has_rgb(list) && (find_channel(list, "RY") || find_channel(list, "BY"))) return false;
   plane_count_ = has_rgb(list) ? 3 : 1;
   if (plane_count_ == 1) wanted[0] = "Y";
   bool found[3] = {false, false, false};

@@ -18,7 +18,7 @@ class ExrCoreReader final : public RowSource {
   // A reader for part `part` of the EXR file at path (part < 0: the first part with R, G, B or
   // Y channels, as open_exr chooses), or nullptr when this path does not apply: PROBE_EXR_CORE
   // is "0", or the part is not a scanline image with ZIP or ZIPS compression whose channels are
-  // all unsubsampled and whose chosen channels (R, G, B, or Y) are half or float. Also nullptr
+  // all unsubsampled and whose chosen channels (R, G, B, or Y without RY, BY) are half or float. Also nullptr
   // when the core library cannot parse the header; the caller then uses the C++ path, which
   // reports the problem. meta (what the C++ header reader found) is copied verbatim, so both
   // paths describe a file the same way. Never throws for a file it cannot handle.

@@ -19,6 +19,7 @@
 #include <ImfMultiPartInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfPartType.h>
+#include <ImfRgbaFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
@@ -149,6 +150,11 @@ class ExrSource final : public RowSource {
 
   void read_rows(int n, float* r, float* g, float* b) override {
     const int y0 = dw_.min.y + next_row_;
+    if (yc_) {
+      read_luma_chroma(y0, n, r, g, b);
+      next_row_ += n;
+      return;
+    }
     Imf::FrameBuffer fb;
     const Imath::V2i origin(dw_.min.x, y0);
     float* planes[3] = {r, g, b};
@@ -171,6 +177,27 @@ class ExrSource final : public RowSource {
   }
 
  private:
+  // Why OpenEXR's RgbaInputFile: it rebuilds the subsampled chroma with its own filter and
+  // converts Y, RY, BY to R, G, B with the file's chromaticities, as the writer meant
+  // (ImfRgbaYca.h); its samples are half, which is what RgbaOutputFile writes.
+  void read_luma_chroma(int y0, int n, float* r, float* g, float* b) {
+    const std::size_t w = static_cast<std::size_t>(width_);
+    yc_buffer_.resize(w * static_cast<std::size_t>(n));
+    Imf::Rgba* base = yc_buffer_.data() - dw_.min.x - static_cast<std::ptrdiff_t>(y0) * width_;
+    try {
+      yc_->setFrameBuffer(base, 1, w);
+      yc_->readPixels(y0, y0 + n - 1);
+    } catch (const std::exception& e) {
+      throw DataError(path_, "corrupt or truncated EXR data in rows " + std::to_string(next_row_) + "-" +
+                                 std::to_string(next_row_ + n - 1) + ": " + e.what());
+    }
+    for (std::size_t i = 0; i < yc_buffer_.size(); ++i) {
+      r[i] = yc_buffer_[i].r;
+      g[i] = yc_buffer_[i].g;
+      b[i] = yc_buffer_[i].b;
+    }
+  }
+
   static bool has_rgb(const Imf::ChannelList& ch) {
     return ch.findChannel("R") && ch.findChannel("G") && ch.findChannel("B");
   }
@@ -203,8 +230,21 @@ class ExrSource final : public RowSource {
       meta_.source_channels = ch.findChannel("A") ? 4 : 3;
       meta_.alpha_ignored = ch.findChannel("A") != nullptr;
     } else if (ch.findChannel("Y")) {
-      if (ch.findChannel("RY") || ch.findChannel("BY"))
-        throw DataError(path_, "luminance/chroma (RY, BY) EXR is not supported; convert it to RGB");
+      if (ch.findChannel("RY") || ch.findChannel("BY")) {
+        if (!ch.findChannel("RY") || !ch.findChannel("BY"))
+          throw DataError(path_, "luminance/chroma EXR with only one of RY, BY");
+        // RgbaInputFile reads the first part only (OpenEXR 3.1 has no part argument for it).
+        if (part_ != 0)
+          throw DataError(path_, "luminance/chroma (Y, RY, BY) part " + std::to_string(part_) +
+                                     ": only a first part is read as luminance/chroma");
+        yc_ = std::make_unique<Imf::RgbaInputFile>(path_.c_str());
+        meta_.source_channels = ch.findChannel("A") ? 4 : 3;
+        meta_.alpha_ignored = ch.findChannel("A") != nullptr;
+        meta_.pixel_type = "half";
+        if (count > meta_.source_channels)
+          meta_.extra["exr:otherChannels"] = std::to_string(count - meta_.source_channels);
+        return;
+      }
       channels_[0] = "Y";
       channel_count_ = 1;
       meta_.source_channels = 1;
@@ -222,6 +262,8 @@ class ExrSource final : public RowSource {
   std::string path_;
   std::unique_ptr<Imf::MultiPartInputFile> file_;
   std::unique_ptr<Imf::InputPart> input_;
+  std::unique_ptr<Imf::RgbaInputFile> yc_;  // luminance/chroma files only
+  std::vector<Imf::Rgba> yc_buffer_;
   int part_ = 0;
   Imath::Box2i dw_;
   std::string channels_[3];

@@ -106,6 +106,11 @@ bool write_exr_patched(const std::string& path, const std::string& source, const
   if (width != img.width() || height != img.height()) return refuse("the input's size differs from the image's");
   int rgb = 0;
   for (int c = 0; c < list->num_channels; ++c) {
+    const std::string name(list->entries[c].name.str, static_cast<std::size_t>(list->entries[c].name.length));
+    rgb += name == "R" || name == "G" || name == "B";
+  }
+  if (rgb != 3) return refuse("the input has no R, G, B channels (luminance Y, or Y, RY, BY)");
+  for (int c = 0; c < list->num_channels; ++c) {
     const auto& e = list->entries[c];
     if (e.x_sampling != 1 || e.y_sampling != 1) return refuse("the input has subsampled channels");
     const std::string name(e.name.str, static_cast<std::size_t>(e.name.length));
@@ -125,10 +130,8 @@ bool write_exr_patched(const std::string& path, const std::string& source, const
       // not trusted here.
       if (compression == EXR_COMPRESSION_B44 || compression == EXR_COMPRESSION_B44A)
         return refuse(std::string("the input's ") + cname + " chunks are not re-encoded by OpenEXR's core library");
-      ++rgb;
     }
   }
-  if (rgb != 3) return refuse("the input has no R, G, B channels");
   std::set<int> chunks;  // chunk indices to re-encode
   for (int y : changed_rows)
     if (y >= 0 && y < height) chunks.insert(y / lines_per_chunk);

@@ -10,6 +10,7 @@
 #include <ImfMultiPartOutputFile.h>
 #include <ImfOutputPart.h>
 #include <ImfPartType.h>
+#include <ImfRgbaFile.h>
 #include <ImfTiledOutputFile.h>
 #include <ImfStringAttribute.h>
 
@@ -152,6 +153,51 @@ TEST(ExrIo, LuminanceOnlyGivesGrey) {
   Image img = read_all(*src);
   EXPECT_EQ(img.at(0, 1, 1), 3.0f);
   EXPECT_EQ(img.at(2, 1, 1), 3.0f);
+}
+
+// Regression: luminance/chroma files (RgbaOutputFile WRITE_YC) were refused with "luminance/chroma
+// (RY, BY) EXR is not supported" (exit 65) by every tool.
+TEST(ExrIo, LumaChromaReadsAsRgb) {
+  const std::string f = probe::testing::test_dir() + "/yc.exr";
+  const int w = 16, h = 8;
+  std::vector<Imf::Rgba> px(w * h, Imf::Rgba(2.0f, 1.0f, 0.5f, 1.0f));
+  for (int x = 0; x < w; ++x) px[3 * w + x] = Imf::Rgba(100.0f, 120.0f, 140.0f, 1.0f);  // a bright row
+  for (auto [channels, compression] : {std::pair{Imf::WRITE_YC, Imf::PIZ_COMPRESSION},
+                                       std::pair{Imf::WRITE_YCA, Imf::DWAB_COMPRESSION}}) {
+    {
+      Imf::RgbaOutputFile out(f.c_str(), Imf::Header(w, h, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y, compression),
+                              channels);
+      out.setFrameBuffer(px.data(), 1, w);
+      out.writePixels(h);
+    }
+    auto src = open_exr(f);
+    EXPECT_EQ(src->meta().pixel_type, "half");
+    EXPECT_EQ(src->meta().alpha_ignored, channels == Imf::WRITE_YCA);
+    const Image img = read_all(*src);
+    // Why 1 %: Y, RY and BY are halves (≈ 0.05 % each) and dwab quantises them; the chroma is
+    // rebuilt from a 2×2 subsampling, exact on a flat colour away from the bright row's edges.
+    const double want[3] = {2.0, 1.0, 0.5};
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(c, 5, 7), want[c], 0.01 * want[c]);
+    // The bright row's luminance survives (Y is not subsampled), to the same 1 %.
+    const double y_in = 0.2126 * 100 + 0.7152 * 120 + 0.0722 * 140;
+    const double y_out = 0.2126 * img.at(0, 5, 3) + 0.7152 * img.at(1, 5, 3) + 0.0722 * img.at(2, 5, 3);
+    EXPECT_NEAR(y_out, y_in, 0.01 * y_in);
+  }
+}
+
+TEST(ExrIo, LuminanceOnlyFromRgbaOutputFileIsGreyLuminance) {
+  const std::string f = probe::testing::test_dir() + "/y.exr";
+  std::vector<Imf::Rgba> px(8 * 4, Imf::Rgba(2.0f, 1.0f, 0.5f, 1.0f));
+  {
+    Imf::RgbaOutputFile out(f.c_str(), 8, 4, Imf::WRITE_Y);
+    out.setFrameBuffer(px.data(), 1, 8);
+    out.writePixels(4);
+  }
+  auto src = open_exr(f);
+  const Image img = read_all(*src);
+  // Why 0.1 %: Y is a half (2^-11 ≈ 0.05 % relative).
+  const double y = 0.2126 * 2.0 + 0.7152 * 1.0 + 0.0722 * 0.5;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(c, 3, 2), y, 0.001 * y);
 }
 
 // exr_compression_exact's claims, measured: every compression and precision, written by OpenEXR
