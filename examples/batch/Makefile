@@ -2,7 +2,7 @@
 #
 #   make -f examples/batch/Makefile PROBES=DIR OUT=DIR [-j2] [-k]
 #
-# For every probe DIR/NAME.exr or DIR/NAME.hdr it makes, in OUT/NAME/:
+# For every probe DIR/NAME.exr, DIR/NAME.hdr or DIR/NAME.pfm it makes, in OUT/NAME/:
 #   range.tsv          the probe's QA row (probe-range --tsv, with its header), collected into OUT/qa.tsv
 #   cut.exr, lights.json       the sun and bright sources cut out (probe-sun-extract)
 #   compensated.json   the lights with the sun compensated against the clear sky (probe-compensate)
@@ -10,16 +10,20 @@
 #                      holds its options, one per line, e.g. "--place=Bryansk, Russia",
 #                      "--date=2024-06-01", "--time=14:30", "--orientation=30")
 #   before.exr/.png, after.exr/.png   small renders of a sphere lit by the probe as given and by
-#                      the cut probe with its compensated lights (probe-render-sphere)
+#                      the cut probe with its compensated lights (probe-render-sphere); with
+#                      PREVIEWS=no only the .exr (no PNG: that saves loading OpenImageIO, ~0.3 s
+#                      of CPU a render, for libraries of small probes)
 # Every tool writes atomically and .DELETE_ON_ERROR removes what a failed recipe leaves, so an
 # interrupted run never leaves a half-written target; make -j2 is safe (no two recipes write one
 # file) and a second make does nothing. With -k a probe that fails stops only its own targets;
-# OUT/failed/NAME.STEP records each step that failed (`make failed` lists them). A probe that
-# cannot be read still has its row in OUT/qa.tsv, marked "error".
+# OUT/failed/NAME.STEP records each step that failed, with the tool's exit status (`make failed`
+# lists them; the tool's reason is on make's standard error). A probe that cannot be read still
+# has its row in OUT/qa.tsv, marked "error".
 PROBES ?= probes
 OUT ?= out
 RENDER_SIZE ?= 96
 RENDER_SPP ?= 16
+PREVIEWS ?= yes
 # One thread per render: make -j gives the parallelism.
 render = --width $(RENDER_SIZE) --height $(RENDER_SIZE) --spp $(RENDER_SPP) --threads 1
 
@@ -27,23 +31,27 @@ render = --width $(RENDER_SIZE) --height $(RENDER_SIZE) --spp $(RENDER_SPP) --th
 .SUFFIXES:
 .SECONDARY:
 
-sources := $(sort $(wildcard $(PROBES)/*.exr $(PROBES)/*.hdr))
+sources := $(sort $(wildcard $(PROBES)/*.exr $(PROBES)/*.hdr $(PROBES)/*.pfm))
 names := $(sort $(basename $(notdir $(sources))))
-# The source of probe NAME (EXR first when both exist).
-src = $(firstword $(wildcard $(PROBES)/$(1).exr $(PROBES)/$(1).hdr))
+# The source of probe NAME (EXR first, then HDR, then PFM, when several exist).
+src = $(firstword $(wildcard $(PROBES)/$(1).exr $(PROBES)/$(1).hdr $(PROBES)/$(1).pfm))
 sites := $(basename $(notdir $(wildcard $(PROBES)/*.site)))
+# The PNG preview of render $(2) of probe $(1), if any, and the option that writes it.
+png_of = $(if $(filter no,$(PREVIEWS)),,$(OUT)/$(1)/$(2).png)
+png_opt = $(if $(filter no,$(PREVIEWS)),,--png $(OUT)/$(1)/$(2).png)
 
-done_of = $(OUT)/$(1)/compensated.json $(OUT)/$(1)/before.png $(OUT)/$(1)/after.png \
+done_of = $(OUT)/$(1)/compensated.json $(OUT)/$(1)/before.exr $(OUT)/$(1)/after.exr \
+          $(call png_of,$(1),before) $(call png_of,$(1),after) \
           $(if $(filter $(1),$(sites)),$(OUT)/$(1)/reconstructed.json)
 
 .PHONY: all
 all: $(OUT)/qa.tsv $(foreach n,$(names),$(call done_of,$(n)))
 
-# Runs a step; a failure is recorded in OUT/failed/NAME.STEP (removed when the step succeeds
-# later), its temporary output removed, and the recipe fails (make -k goes on elsewhere).
-# $(1): probe name, $(2): step, $(3): command.
-step = mkdir -p $(OUT)/failed && if { $(3); }; then rm -f $(OUT)/failed/$(1).$(2); \
-       else rm -f $@.tmp; echo "$(1): $(2) failed" > $(OUT)/failed/$(1).$(2); exit 1; fi
+# Runs a step; a failure is recorded in OUT/failed/NAME.STEP with the exit status (the file is
+# removed when the step succeeds later), its temporary output removed, and the recipe fails
+# (make -k goes on elsewhere). $(1): probe name, $(2): step, $(3): command.
+step = mkdir -p $(OUT)/failed && { $(3); }; rc=$$?; if [ $$rc -eq 0 ]; then rm -f $(OUT)/failed/$(1).$(2); \
+       else rm -f $@.tmp; echo "$(1): $(2) failed (exit $$rc)" > $(OUT)/failed/$(1).$(2); exit 1; fi
 
 define probe_rules
 # A probe that cannot be read (65, 66) still gets its row, marked "error".
@@ -59,14 +67,14 @@ $(OUT)/$(1)/compensated.json: $(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json
 	$$(call step,$(1),probe-compensate,probe-compensate -q $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json --lights-out $$@ > /dev/null)
 
 $(OUT)/$(1)/reconstructed.json $(OUT)/$(1)/reconstructed.exr &: $(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json $(PROBES)/$(1).site
-	$$(call step,$(1),probe-reconstruct,xargs -d '\n' -a $(PROBES)/$(1).site probe-reconstruct -q $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json -o $(OUT)/$(1)/reconstructed.exr --lights-out $(OUT)/$(1)/reconstructed.json > /dev/null)
+	$$(call step,$(1),probe-reconstruct,set --; while IFS= read -r a; do set -- "$$$$@" "$$$$a"; done < $(PROBES)/$(1).site; probe-reconstruct -q $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json -o $(OUT)/$(1)/reconstructed.exr --lights-out $(OUT)/$(1)/reconstructed.json "$$$$@" > /dev/null)
 
-$(OUT)/$(1)/before.exr $(OUT)/$(1)/before.png &: $(call src,$(1))
+$(OUT)/$(1)/before.exr $(call png_of,$(1),before) &: $(call src,$(1))
 	@mkdir -p $$(@D)
-	$$(call step,$(1),render-before,probe-render-sphere -q $$< $(render) -o $(OUT)/$(1)/before.exr --png $(OUT)/$(1)/before.png > /dev/null)
+	$$(call step,$(1),render-before,probe-render-sphere -q $$< $(render) -o $(OUT)/$(1)/before.exr $(call png_opt,$(1),before) > /dev/null)
 
-$(OUT)/$(1)/after.exr $(OUT)/$(1)/after.png &: $(OUT)/$(1)/cut.exr $(OUT)/$(1)/compensated.json
-	$$(call step,$(1),render-after,probe-render-sphere -q $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/compensated.json $(render) -o $(OUT)/$(1)/after.exr --png $(OUT)/$(1)/after.png > /dev/null)
+$(OUT)/$(1)/after.exr $(call png_of,$(1),after) &: $(OUT)/$(1)/cut.exr $(OUT)/$(1)/compensated.json
+	$$(call step,$(1),render-after,probe-render-sphere -q $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/compensated.json $(render) -o $(OUT)/$(1)/after.exr $(call png_opt,$(1),after) > /dev/null)
 endef
 $(foreach n,$(names),$(eval $(call probe_rules,$(n))))
 

@@ -383,16 +383,26 @@ std::unique_ptr<RowSource> open_exr(const std::string& path, int part) {
 std::vector<std::string> write_exr(const std::string& path, const Image& img,
                                    const WriteOptions& opt) {
   std::vector<std::string> notes;
-  const Imf::Compression compression = parse_compression(opt.compression);
+  Imf::Compression compression = parse_compression(opt.compression);
+  std::string compression_used = opt.compression;
   bool half = opt.half;
-  if (half && max_abs(img) > 65504.0f) {
+  const bool dwa = compression == Imf::DWAA_COMPRESSION || compression == Imf::DWAB_COMPRESSION;
+  if ((half || dwa) && max_abs(img) > 65504.0f) {
+    if (half) notes.push_back("values exceed the half-float range (65504): wrote float instead of half");
     half = false;
-    notes.push_back("values exceed the half-float range (65504): wrote float instead of half");
+    // Why: DWA's DCT keeps R, G, B as half even in float channels (measured: probe-sky's sun
+    // in a float DWAB file read back as Inf, or clipped near 65504), so it would not survive.
+    if (dwa) {
+      notes.push_back("values exceed the half-float range (65504) that " + opt.compression +
+                      " keeps R, G, B in: wrote zip instead");
+      compression = Imf::ZIP_COMPRESSION;
+      compression_used = "zip";
+    }
   }
   // Why: ZIP / ZIPS (the default) take ~2x less CPU through the core API and libdeflate, on
   // all threads, for files within a few % of OpenEXR's (exr_core_writer.cpp: half 4 % smaller,
   // float 3 % larger); write_exr_core gives false when it does not apply or PROBE_EXR_CORE=0.
-  if (write_exr_core(path, img, half, opt.compression)) return notes;
+  if (write_exr_core(path, img, half, compression_used)) return notes;
   Imf::Header h(img.width(), img.height());
   h.compression() = compression;
   add_attributes(img.meta, &h);

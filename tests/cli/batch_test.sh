@@ -29,7 +29,7 @@ done
 grep -q '^p/broken.hdr	.*	error	' o/qa.tsv || fail "the broken probe's row is not marked error"
 grep -q '^p/clear.exr	' o/qa.tsv || fail "no row for clear"
 make -s -f "$mk" PROBES=p OUT=o failed > failed.txt 2>&1
-grep -q '^broken: probe-sun-extract failed$' failed.txt || fail "failures not listed: $(cat failed.txt)"
+grep -q '^broken: probe-sun-extract failed (exit 65)$' failed.txt || fail "failures not listed: $(cat failed.txt)"
 ! grep -q '^clear\|^overcast\|^bryansk' failed.txt || fail "a good probe listed as failed"
 # Nothing half-written: no temporary files anywhere under o/.
 [ -z "$(find o -name '*.tmp' -o -name '.*.??????')" ] || fail "leftovers: $(find o -name '*.tmp' -o -name '.*.??????')"

@@ -24,3 +24,14 @@ foreach(pair Kerner Stage)
     set_tests_properties(cli.shared.${pair}-cube-vs-latlong PROPERTIES DISABLED TRUE)
   endif()
 endforeach()
+
+# The library run: every real probe, and each in every EXR form OpenEXR 3.1 writes, in .hdr and
+# in .pfm, through the batch Makefile and probe-convert; each ends in exit 0 or a documented
+# refusal (library_run.sh). Two processors: its make runs -j2.
+cli_test(shared.library-run RC 0
+  CMD "sh ${CMAKE_CURRENT_SOURCE_DIR}/library_run.sh ${PROJECT_SOURCE_DIR}/examples/batch/Makefile $<TARGET_FILE:exr_variants> ${SHARED}/probes"
+  STDOUT "library ok: [0-9]+ probes, [0-9]+ refusals\n$")
+set_tests_properties(cli.shared.library-run PROPERTIES PROCESSORS 2 TIMEOUT 900)
+if(NOT IS_DIRECTORY ${SHARED}/probes)
+  set_tests_properties(cli.shared.library-run PROPERTIES DISABLED TRUE)
+endif()

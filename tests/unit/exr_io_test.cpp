@@ -70,6 +70,26 @@ TEST(ExrIo, HalfSwitchesToFloatAboveHalfRange) {
   EXPECT_EQ(back.at(1, 2, 1), 1.0e6f);
 }
 
+// Regression: a float DWAB write of a probe with its sun (values above 65504) read back Inf,
+// which every tool then refused (exit 65).
+TEST(ExrIo, DwaSwitchesToZipAboveHalfRange) {
+  const std::string f = probe::testing::test_dir() + "/sun.exr";
+  Image img = ramp(40, 40);
+  img.at(0, 7, 9) = 4.0e5f;
+  for (bool half : {true, false}) {
+    WriteOptions opt;
+    opt.half = half;
+    opt.compression = "dwab";
+    const auto notes = write_exr(f, img, opt);
+    ASSERT_FALSE(notes.empty());
+    EXPECT_NE(notes.back().find("dwab keeps R, G, B in: wrote zip instead"), std::string::npos) << notes.back();
+    auto src = open_exr(f);
+    EXPECT_EQ(src->meta().compression, "zip");
+    EXPECT_EQ(src->meta().pixel_type, "float");
+    EXPECT_EQ(read_all(*src).at(0, 7, 9), 4.0e5f);
+  }
+}
+
 TEST(ExrIo, HalfRoundTripWithinHalfPrecision) {
   const std::string f = probe::testing::test_dir() + "/h.exr";
   Image img = ramp(8, 4);

@@ -20,7 +20,8 @@ namespace probe {
 std::unique_ptr<RowSource> open_exr(const std::string& path, int part = -1);
 
 // Writes img to exactly `path` (callers do the temporary-file dance). Half output switches to
-// float when a value exceeds the half range (65504), since a sun would otherwise become Inf;
+// float when a value exceeds the half range (65504), since a sun would otherwise become Inf,
+// and dwaa / dwab switch to zip then (their DCT keeps R, G, B as half even in float channels);
 // the returned notes say so.
 std::vector<std::string> write_exr(const std::string& path, const Image& img,
                                    const WriteOptions& opt);
