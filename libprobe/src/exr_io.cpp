@@ -20,6 +20,7 @@
 #include <ImfOutputFile.h>
 #include <ImfPartType.h>
 #include <ImfRgbaFile.h>
+#include <ImfRgbaYca.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
@@ -169,6 +170,17 @@ class ExrSource final : public RowSource {
                                  std::to_string(next_row_) + "-" +
                                  std::to_string(next_row_ + n - 1) + ": " + e.what());
     }
+    if (full_chroma_) {
+      // Why: OpenEXR's YCA to RGB (ImfRgbaYca.cpp YCAtoRGBA): R = (RY + 1) Y, B = (BY + 1) Y,
+      // G = (Y − R yw.x − B yw.z) / yw.y, with yw the file's RGB-to-Y weights.
+      const std::size_t count = static_cast<std::size_t>(width_) * n;
+      for (std::size_t i = 0; i < count; ++i) {
+        const float y = r[i], red = (g[i] + 1.0f) * y, blue = (b[i] + 1.0f) * y;
+        r[i] = red;
+        g[i] = (y - red * yw_.x - blue * yw_.z) / yw_.y;
+        b[i] = blue;
+      }
+    }
     if (channel_count_ == 1) {
       std::memcpy(g, r, sizeof(float) * width_ * n);
       std::memcpy(b, r, sizeof(float) * width_ * n);
@@ -233,7 +245,26 @@ class ExrSource final : public RowSource {
       if (ch.findChannel("RY") || ch.findChannel("BY")) {
         if (!ch.findChannel("RY") || !ch.findChannel("BY"))
           throw DataError(path_, "luminance/chroma EXR with only one of RY, BY");
-        // RgbaInputFile reads the first part only (OpenEXR 3.1 has no part argument for it).
+        const Imf::Channel* ry = ch.findChannel("RY");
+        if (ry->xSampling == 1 && ry->ySampling == 1 && ch.findChannel("BY")->xSampling == 1 &&
+            ch.findChannel("BY")->ySampling == 1) {
+          // Full-resolution chroma: read as three planes and converted in read_rows.
+          channels_[0] = "Y";
+          channels_[1] = "RY";
+          channels_[2] = "BY";
+          channel_count_ = 3;
+          full_chroma_ = true;
+          const auto* c = h.findTypedAttribute<Imf::ChromaticitiesAttribute>("chromaticities");
+          yw_ = Imf::RgbaYca::computeYw(c ? c->value() : Imf::Chromaticities());
+          meta_.source_channels = ch.findChannel("A") ? 4 : 3;
+          meta_.alpha_ignored = ch.findChannel("A") != nullptr;
+          meta_.pixel_type = ch.findChannel("Y")->type == Imf::HALF ? "half" : "float";
+          if (count > meta_.source_channels)
+            meta_.extra["exr:otherChannels"] = std::to_string(count - meta_.source_channels);
+          return;
+        }
+        // Subsampled chroma: RgbaInputFile rebuilds it, for the first part only (OpenEXR 3.1
+        // has no part argument for it).
         if (part_ != 0)
           throw DataError(path_, "luminance/chroma (Y, RY, BY) part " + std::to_string(part_) +
                                      ": only a first part is read as luminance/chroma");
@@ -262,7 +293,9 @@ class ExrSource final : public RowSource {
   std::string path_;
   std::unique_ptr<Imf::MultiPartInputFile> file_;
   std::unique_ptr<Imf::InputPart> input_;
-  std::unique_ptr<Imf::RgbaInputFile> yc_;  // luminance/chroma files only
+  std::unique_ptr<Imf::RgbaInputFile> yc_;  // luminance/chroma files with subsampled chroma
+  bool full_chroma_ = false;                 // luminance/chroma at full resolution
+  Imath::V3f yw_;                            // its RGB-to-Y weights
   std::vector<Imf::Rgba> yc_buffer_;
   int part_ = 0;
   Imath::Box2i dw_;

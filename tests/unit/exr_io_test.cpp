@@ -8,6 +8,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfMultiPartOutputFile.h>
+#include <ImfOutputFile.h>
 #include <ImfOutputPart.h>
 #include <ImfPartType.h>
 #include <ImfRgbaFile.h>
@@ -203,6 +204,36 @@ TEST(ExrIo, LumaChromaReadsAsRgb) {
     const double y_out = 0.2126 * img.at(0, 5, 3) + 0.7152 * img.at(1, 5, 3) + 0.0722 * img.at(2, 5, 3);
     EXPECT_NEAR(y_out, y_in, 0.01 * y_in);
   }
+}
+
+// Full-resolution Y, RY, BY in ZIP: the core ZIP reader must leave it to RgbaInputFile, or it
+// would read Y alone as grey.
+TEST(ExrIo, UnsubsampledLumaChromaZipIsNotGrey) {
+  const std::string f = probe::testing::test_dir() + "/yc.exr";
+  const int w = 8, h = 4;
+  Imf::Header hd(w, h);
+  hd.compression() = Imf::ZIP_COMPRESSION;
+  for (const char* c : {"Y", "RY", "BY"}) hd.channels().insert(c, Imf::Channel(Imf::HALF));
+  // (R, G, B) = (2, 1, 0.5) with Rec.709 weights: Y = 1.0479, RY = R/Y − 1, BY = B/Y − 1.
+  const float y = 0.2126f * 2.0f + 0.7152f * 1.0f + 0.0722f * 0.5f;
+  std::vector<Imath::half> planes[3] = {std::vector<Imath::half>(w * h, Imath::half(y)),
+                                        std::vector<Imath::half>(w * h, Imath::half(2.0f / y - 1.0f)),
+                                        std::vector<Imath::half>(w * h, Imath::half(0.5f / y - 1.0f))};
+  Imf::FrameBuffer fb;
+  const char* names[3] = {"Y", "RY", "BY"};
+  for (int c = 0; c < 3; ++c)
+    fb.insert(names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(planes[c].data()), sizeof(Imath::half),
+                                   sizeof(Imath::half) * w));
+  {
+    Imf::OutputFile out(f.c_str(), hd);
+    out.setFrameBuffer(fb);
+    out.writePixels(h);
+  }
+  auto src = open_exr(f);
+  const Image img = read_all(*src);
+  // Why 1 %: Y, RY, BY are halves (≈ 0.05 % each), well inside.
+  const double want[3] = {2.0, 1.0, 0.5};
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(c, 3, 2), want[c], 0.01 * want[c]) << c;
 }
 
 TEST(ExrIo, LuminanceOnlyFromRgbaOutputFileIsGreyLuminance) {

@@ -11,10 +11,11 @@
 namespace probe {
 
 // Opens part `part` of an EXR file (part < 0: the first part with R, G, B or Y channels).
-// Tiled and mip-mapped parts give their top level. Luminance/chroma parts (Y, RY, BY, as
-// RgbaOutputFile's WRITE_YC writes them, chroma subsampled) are converted to RGB by OpenEXR's
-// RgbaInputFile, in half precision; it reads a first part only, so such a part elsewhere in a
-// multi-part file is a DataError. A luminance-only part (Y) gives R = G = B = Y. ZIP/ZIPS scanline parts are decoded through
+// Tiled and mip-mapped parts give their top level. Luminance/chroma parts (Y, RY, BY) are
+// converted to RGB as OpenEXR does, with the file's chromaticities: with 2×2 subsampled chroma
+// (RgbaOutputFile's WRITE_YC) by OpenEXR's RgbaInputFile, in half precision, which reads a first
+// part only (such a part elsewhere in a multi-part file is a DataError); at full resolution
+// directly. A luminance-only part (Y) gives R = G = B = Y. ZIP/ZIPS scanline parts are decoded through
 // OpenEXR's core API with libdeflate (exr_core_reader.h) unless $PROBE_EXR_CORE is "0".
 // Throws DataError / IoError naming the file.
 std::unique_ptr<RowSource> open_exr(const std::string& path, int part = -1);
