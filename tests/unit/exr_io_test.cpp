@@ -186,8 +186,9 @@ TEST(ExrIo, LumaChromaReadsAsRgb) {
   for (auto [channels, compression] : {std::pair{Imf::WRITE_YC, Imf::PIZ_COMPRESSION},
                                        std::pair{Imf::WRITE_YCA, Imf::DWAB_COMPRESSION}}) {
     {
-      Imf::RgbaOutputFile out(f.c_str(), Imf::Header(w, h, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y, compression),
-                              channels);
+      Imf::Header header(w, h);
+      header.compression() = compression;
+      Imf::RgbaOutputFile out(f.c_str(), header, channels);
       out.setFrameBuffer(px.data(), 1, w);
       out.writePixels(h);
     }

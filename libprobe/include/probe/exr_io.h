@@ -52,12 +52,12 @@ std::string exr_rewrite_compression(const ImageMeta& meta);
 // that changes a few pixels of a 16k probe this costs a file copy instead of a compression.
 // Returns false, having written nothing and with the reason in *why_not (when given), when the
 // source does not fit: not a single scanline part of img's size with half or float R, G, B
-// channels, a compression that is not exact for them (exr_compression_exact: pxr24 on float,
-// dwaa, dwab) or is b44 / b44a (whose core-library codec is not trusted), a patched value that does not fit the channel's type, or
-// a chunk OpenEXR's core library cannot read or decode; the caller then writes the whole image
-// (with exr_rewrite_compression). Throws IoError (73/74) when writing fails. path must be a
-// file of this process's own (an AtomicOutput's temporary): OpenEXR's core library removes it
-// when a write fails (EXR_WRITE_FILE_DIRECTLY).
+// channels; a compression that is not exact for them (exr_compression_exact: pxr24 on float,
+// dwaa, dwab) or is b44 / b44a (whose core-library codec is not trusted); a patched value that
+// does not fit the channel's type; or a chunk OpenEXR's core library cannot read or decode.
+// The caller then writes the whole image (with exr_rewrite_compression). Throws IoError
+// (73/74) when writing fails. path must be a file of this process's own (an AtomicOutput's
+// temporary): OpenEXR's core library removes it when a write fails (EXR_WRITE_FILE_DIRECTLY).
 bool write_exr_patched(const std::string& path, const std::string& source, const Image& img,
                        const std::vector<int>& changed_rows, std::string* why_not = nullptr);
 
