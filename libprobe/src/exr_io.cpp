@@ -19,6 +19,8 @@
 #include <ImfMultiPartInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfPartType.h>
+#include <ImfRgbaFile.h>
+#include <ImfRgbaYca.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
@@ -149,6 +151,11 @@ class ExrSource final : public RowSource {
 
   void read_rows(int n, float* r, float* g, float* b) override {
     const int y0 = dw_.min.y + next_row_;
+    if (yc_) {
+      read_luma_chroma(y0, n, r, g, b);
+      next_row_ += n;
+      return;
+    }
     Imf::FrameBuffer fb;
     const Imath::V2i origin(dw_.min.x, y0);
     float* planes[3] = {r, g, b};
@@ -163,6 +170,17 @@ class ExrSource final : public RowSource {
                                  std::to_string(next_row_) + "-" +
                                  std::to_string(next_row_ + n - 1) + ": " + e.what());
     }
+    if (full_chroma_) {
+      // Why: OpenEXR's YCA to RGB (ImfRgbaYca.cpp YCAtoRGBA): R = (RY + 1) Y, B = (BY + 1) Y,
+      // G = (Y − R yw.x − B yw.z) / yw.y, with yw the file's RGB-to-Y weights.
+      const std::size_t count = static_cast<std::size_t>(width_) * n;
+      for (std::size_t i = 0; i < count; ++i) {
+        const float y = r[i], red = (g[i] + 1.0f) * y, blue = (b[i] + 1.0f) * y;
+        r[i] = red;
+        g[i] = (y - red * yw_.x - blue * yw_.z) / yw_.y;
+        b[i] = blue;
+      }
+    }
     if (channel_count_ == 1) {
       std::memcpy(g, r, sizeof(float) * width_ * n);
       std::memcpy(b, r, sizeof(float) * width_ * n);
@@ -171,6 +189,27 @@ class ExrSource final : public RowSource {
   }
 
  private:
+  // Why OpenEXR's RgbaInputFile: it rebuilds the subsampled chroma with its own filter and
+  // converts Y, RY, BY to R, G, B with the file's chromaticities, as the writer meant
+  // (ImfRgbaYca.h); its samples are half, which is what RgbaOutputFile writes.
+  void read_luma_chroma(int y0, int n, float* r, float* g, float* b) {
+    const std::size_t w = static_cast<std::size_t>(width_);
+    yc_buffer_.resize(w * static_cast<std::size_t>(n));
+    Imf::Rgba* base = yc_buffer_.data() - dw_.min.x - static_cast<std::ptrdiff_t>(y0) * width_;
+    try {
+      yc_->setFrameBuffer(base, 1, w);
+      yc_->readPixels(y0, y0 + n - 1);
+    } catch (const std::exception& e) {
+      throw DataError(path_, "corrupt or truncated EXR data in rows " + std::to_string(next_row_) + "-" +
+                                 std::to_string(next_row_ + n - 1) + ": " + e.what());
+    }
+    for (std::size_t i = 0; i < yc_buffer_.size(); ++i) {
+      r[i] = yc_buffer_[i].r;
+      g[i] = yc_buffer_[i].g;
+      b[i] = yc_buffer_[i].b;
+    }
+  }
+
   static bool has_rgb(const Imf::ChannelList& ch) {
     return ch.findChannel("R") && ch.findChannel("G") && ch.findChannel("B");
   }
@@ -203,8 +242,40 @@ class ExrSource final : public RowSource {
       meta_.source_channels = ch.findChannel("A") ? 4 : 3;
       meta_.alpha_ignored = ch.findChannel("A") != nullptr;
     } else if (ch.findChannel("Y")) {
-      if (ch.findChannel("RY") || ch.findChannel("BY"))
-        throw DataError(path_, "luminance/chroma (RY, BY) EXR is not supported; convert it to RGB");
+      if (ch.findChannel("RY") || ch.findChannel("BY")) {
+        if (!ch.findChannel("RY") || !ch.findChannel("BY"))
+          throw DataError(path_, "luminance/chroma EXR with only one of RY, BY");
+        const Imf::Channel* ry = ch.findChannel("RY");
+        if (ry->xSampling == 1 && ry->ySampling == 1 && ch.findChannel("BY")->xSampling == 1 &&
+            ch.findChannel("BY")->ySampling == 1) {
+          // Full-resolution chroma: read as three planes and converted in read_rows.
+          channels_[0] = "Y";
+          channels_[1] = "RY";
+          channels_[2] = "BY";
+          channel_count_ = 3;
+          full_chroma_ = true;
+          const auto* c = h.findTypedAttribute<Imf::ChromaticitiesAttribute>("chromaticities");
+          yw_ = Imf::RgbaYca::computeYw(c ? c->value() : Imf::Chromaticities());
+          meta_.source_channels = ch.findChannel("A") ? 4 : 3;
+          meta_.alpha_ignored = ch.findChannel("A") != nullptr;
+          meta_.pixel_type = ch.findChannel("Y")->type == Imf::HALF ? "half" : "float";
+          if (count > meta_.source_channels)
+            meta_.extra["exr:otherChannels"] = std::to_string(count - meta_.source_channels);
+          return;
+        }
+        // Subsampled chroma: RgbaInputFile rebuilds it, for the first part only (OpenEXR 3.1
+        // has no part argument for it).
+        if (part_ != 0)
+          throw DataError(path_, "luminance/chroma (Y, RY, BY) part " + std::to_string(part_) +
+                                     ": only a first part is read as luminance/chroma");
+        yc_ = std::make_unique<Imf::RgbaInputFile>(path_.c_str());
+        meta_.source_channels = ch.findChannel("A") ? 4 : 3;
+        meta_.alpha_ignored = ch.findChannel("A") != nullptr;
+        meta_.pixel_type = "half";
+        if (count > meta_.source_channels)
+          meta_.extra["exr:otherChannels"] = std::to_string(count - meta_.source_channels);
+        return;
+      }
       channels_[0] = "Y";
       channel_count_ = 1;
       meta_.source_channels = 1;
@@ -222,6 +293,10 @@ class ExrSource final : public RowSource {
   std::string path_;
   std::unique_ptr<Imf::MultiPartInputFile> file_;
   std::unique_ptr<Imf::InputPart> input_;
+  std::unique_ptr<Imf::RgbaInputFile> yc_;  // luminance/chroma files with subsampled chroma
+  bool full_chroma_ = false;                 // luminance/chroma at full resolution
+  Imath::V3f yw_;                            // its RGB-to-Y weights
+  std::vector<Imf::Rgba> yc_buffer_;
   int part_ = 0;
   Imath::Box2i dw_;
   std::string channels_[3];
@@ -300,6 +375,21 @@ int exr_strip_rows(int block, int width) {
   return std::min(std::max(64, 8 * block), cap);
 }
 
+bool exr_compression_exact(const std::string& compression, const std::string& pixel_type) {
+  if (compression == "none" || compression == "rle" || compression == "zips" || compression == "zip" ||
+      compression == "piz")
+    return true;
+  if (compression == "pxr24") return pixel_type == "half";
+  if (compression == "b44" || compression == "b44a") return pixel_type == "float";
+  return false;
+}
+
+std::string exr_rewrite_compression(const ImageMeta& meta) {
+  if (meta.format == "openexr" && exr_compression_exact(meta.compression, meta.pixel_type))
+    return meta.compression;
+  return "zip";
+}
+
 bool looks_like_exr(const unsigned char* head, std::size_t n) {
   return n >= 4 && head[0] == 0x76 && head[1] == 0x2f && head[2] == 0x31 && head[3] == 0x01;
 }
@@ -326,16 +416,26 @@ std::unique_ptr<RowSource> open_exr(const std::string& path, int part) {
 std::vector<std::string> write_exr(const std::string& path, const Image& img,
                                    const WriteOptions& opt) {
   std::vector<std::string> notes;
-  const Imf::Compression compression = parse_compression(opt.compression);
+  Imf::Compression compression = parse_compression(opt.compression);
+  std::string compression_used = opt.compression;
   bool half = opt.half;
-  if (half && max_abs(img) > 65504.0f) {
+  const bool dwa = compression == Imf::DWAA_COMPRESSION || compression == Imf::DWAB_COMPRESSION;
+  if ((half || dwa) && max_abs(img) > 65504.0f) {
+    if (half) notes.push_back("values exceed the half-float range (65504): wrote float instead of half");
     half = false;
-    notes.push_back("values exceed the half-float range (65504): wrote float instead of half");
+    // Why: DWA's DCT keeps R, G, B as half even in float channels (measured: probe-sky's sun
+    // in a float DWAB file read back as Inf, or clipped near 65504), so it would not survive.
+    if (dwa) {
+      notes.push_back("values exceed the half-float range (65504) that " + opt.compression +
+                      " keeps R, G, B in: wrote zip instead");
+      compression = Imf::ZIP_COMPRESSION;
+      compression_used = "zip";
+    }
   }
   // Why: ZIP / ZIPS (the default) take ~2x less CPU through the core API and libdeflate, on
   // all threads, for files within a few % of OpenEXR's (exr_core_writer.cpp: half 4 % smaller,
   // float 3 % larger); write_exr_core gives false when it does not apply or PROBE_EXR_CORE=0.
-  if (write_exr_core(path, img, half, opt.compression)) return notes;
+  if (write_exr_core(path, img, half, compression_used)) return notes;
   Imf::Header h(img.width(), img.height());
   h.compression() = compression;
   add_attributes(img.meta, &h);

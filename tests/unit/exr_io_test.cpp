@@ -8,11 +8,14 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfMultiPartOutputFile.h>
+#include <ImfOutputFile.h>
 #include <ImfOutputPart.h>
 #include <ImfPartType.h>
+#include <ImfRgbaFile.h>
 #include <ImfTiledOutputFile.h>
 #include <ImfStringAttribute.h>
 
+#include <Imath/half.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -66,6 +69,26 @@ TEST(ExrIo, HalfSwitchesToFloatAboveHalfRange) {
   EXPECT_EQ(src->meta().pixel_type, "float");
   Image back = read_all(*src);
   EXPECT_EQ(back.at(1, 2, 1), 1.0e6f);
+}
+
+// Regression: a float DWAB write of a probe with its sun (values above 65504) read back Inf,
+// which every tool then refused (exit 65).
+TEST(ExrIo, DwaSwitchesToZipAboveHalfRange) {
+  const std::string f = probe::testing::test_dir() + "/sun.exr";
+  Image img = ramp(40, 40);
+  img.at(0, 7, 9) = 4.0e5f;
+  for (bool half : {true, false}) {
+    WriteOptions opt;
+    opt.half = half;
+    opt.compression = "dwab";
+    const auto notes = write_exr(f, img, opt);
+    ASSERT_FALSE(notes.empty());
+    EXPECT_NE(notes.back().find("dwab keeps R, G, B in: wrote zip instead"), std::string::npos) << notes.back();
+    auto src = open_exr(f);
+    EXPECT_EQ(src->meta().compression, "zip");
+    EXPECT_EQ(src->meta().pixel_type, "float");
+    EXPECT_EQ(read_all(*src).at(0, 7, 9), 4.0e5f);
+  }
 }
 
 TEST(ExrIo, HalfRoundTripWithinHalfPrecision) {
@@ -151,6 +174,134 @@ TEST(ExrIo, LuminanceOnlyGivesGrey) {
   Image img = read_all(*src);
   EXPECT_EQ(img.at(0, 1, 1), 3.0f);
   EXPECT_EQ(img.at(2, 1, 1), 3.0f);
+}
+
+// Regression: luminance/chroma files (RgbaOutputFile WRITE_YC) were refused with "luminance/chroma
+// (RY, BY) EXR is not supported" (exit 65) by every tool.
+TEST(ExrIo, LumaChromaReadsAsRgb) {
+  const std::string f = probe::testing::test_dir() + "/yc.exr";
+  const int w = 16, h = 8;
+  std::vector<Imf::Rgba> px(w * h, Imf::Rgba(2.0f, 1.0f, 0.5f, 1.0f));
+  for (int x = 0; x < w; ++x) px[3 * w + x] = Imf::Rgba(100.0f, 120.0f, 140.0f, 1.0f);  // a bright row
+  for (auto [channels, compression] : {std::pair{Imf::WRITE_YC, Imf::PIZ_COMPRESSION},
+                                       std::pair{Imf::WRITE_YCA, Imf::DWAB_COMPRESSION}}) {
+    {
+      Imf::Header header(w, h);
+      header.compression() = compression;
+      Imf::RgbaOutputFile out(f.c_str(), header, channels);
+      out.setFrameBuffer(px.data(), 1, w);
+      out.writePixels(h);
+    }
+    auto src = open_exr(f);
+    EXPECT_EQ(src->meta().pixel_type, "half");
+    EXPECT_EQ(src->meta().alpha_ignored, channels == Imf::WRITE_YCA);
+    const Image img = read_all(*src);
+    // Why 1 %: Y, RY and BY are halves (≈ 0.05 % each) and dwab quantises them; the chroma is
+    // rebuilt from a 2×2 subsampling, exact on a flat colour away from the bright row's edges.
+    const double want[3] = {2.0, 1.0, 0.5};
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(c, 5, 7), want[c], 0.01 * want[c]);
+    // The bright row's luminance survives (Y is not subsampled), to the same 1 %.
+    const double y_in = 0.2126 * 100 + 0.7152 * 120 + 0.0722 * 140;
+    const double y_out = 0.2126 * img.at(0, 5, 3) + 0.7152 * img.at(1, 5, 3) + 0.0722 * img.at(2, 5, 3);
+    EXPECT_NEAR(y_out, y_in, 0.01 * y_in);
+  }
+}
+
+// Full-resolution Y, RY, BY in ZIP: the core ZIP reader must leave it to RgbaInputFile, or it
+// would read Y alone as grey.
+TEST(ExrIo, UnsubsampledLumaChromaZipIsNotGrey) {
+  const std::string f = probe::testing::test_dir() + "/yc.exr";
+  const int w = 8, h = 4;
+  Imf::Header hd(w, h);
+  hd.compression() = Imf::ZIP_COMPRESSION;
+  for (const char* c : {"Y", "RY", "BY"}) hd.channels().insert(c, Imf::Channel(Imf::HALF));
+  // (R, G, B) = (2, 1, 0.5) with Rec.709 weights: Y = 1.0479, RY = R/Y − 1, BY = B/Y − 1.
+  const float y = 0.2126f * 2.0f + 0.7152f * 1.0f + 0.0722f * 0.5f;
+  std::vector<Imath::half> planes[3] = {std::vector<Imath::half>(w * h, Imath::half(y)),
+                                        std::vector<Imath::half>(w * h, Imath::half(2.0f / y - 1.0f)),
+                                        std::vector<Imath::half>(w * h, Imath::half(0.5f / y - 1.0f))};
+  Imf::FrameBuffer fb;
+  const char* names[3] = {"Y", "RY", "BY"};
+  for (int c = 0; c < 3; ++c)
+    fb.insert(names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(planes[c].data()), sizeof(Imath::half),
+                                   sizeof(Imath::half) * w));
+  {
+    Imf::OutputFile out(f.c_str(), hd);
+    out.setFrameBuffer(fb);
+    out.writePixels(h);
+  }
+  auto src = open_exr(f);
+  const Image img = read_all(*src);
+  // Why 1 %: Y, RY, BY are halves (≈ 0.05 % each), well inside.
+  const double want[3] = {2.0, 1.0, 0.5};
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(c, 3, 2), want[c], 0.01 * want[c]) << c;
+}
+
+TEST(ExrIo, LuminanceOnlyFromRgbaOutputFileIsGreyLuminance) {
+  const std::string f = probe::testing::test_dir() + "/y.exr";
+  std::vector<Imf::Rgba> px(8 * 4, Imf::Rgba(2.0f, 1.0f, 0.5f, 1.0f));
+  {
+    Imf::RgbaOutputFile out(f.c_str(), 8, 4, Imf::WRITE_Y);
+    out.setFrameBuffer(px.data(), 1, 8);
+    out.writePixels(4);
+  }
+  auto src = open_exr(f);
+  const Image img = read_all(*src);
+  // Why 0.1 %: Y is a half (2^-11 ≈ 0.05 % relative).
+  const double y = 0.2126 * 2.0 + 0.7152 * 1.0 + 0.0722 * 0.5;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(c, 3, 2), y, 0.001 * y);
+}
+
+// exr_compression_exact's claims, measured: every compression and precision, written by OpenEXR
+// and read back, is bit-exact exactly when the predicate says so.
+TEST(ExrIo, CompressionExactnessMatchesAWriteAndReadBack) {
+  const std::string dir = probe::testing::test_dir();
+  Image img(64, 64);
+  // Noise over 12 stops with full mantissas: no lossy codec keeps all of it.
+  std::uint32_t state = 12345u;
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        state = state * 1664525u + 1013904223u;
+        const float v = std::ldexp(1.0f + (state >> 8) / 16777216.0f, static_cast<int>(state % 12) - 6);
+        img.at(c, x, y) = static_cast<float>(Imath::half(v));  // representable in either type
+      }
+  for (const char* comp : {"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"})
+    for (bool half : {true, false}) {
+      Image in = img;
+      if (!half)  // float: use the bits half cannot hold
+        for (int i = 0; i < 64 * 64; ++i) in.plane(0)[i] *= 1.0f + 1e-6f * static_cast<float>(i % 97);
+      const std::string f = dir + "/" + comp + (half ? "_h" : "_f") + ".exr";
+      WriteOptions opt;
+      opt.half = half;
+      opt.compression = comp;
+      write_exr(f, in, opt);
+      auto src = open_exr(f);
+      const Image back = read_all(*src);
+      bool same = true;
+      for (int c = 0; c < 3 && same; ++c)
+        for (int i = 0; i < 64 * 64 && same; ++i) same = back.plane(c)[i] == in.plane(c)[i];
+      EXPECT_EQ(same, exr_compression_exact(comp, half ? "half" : "float")) << comp << (half ? " half" : " float");
+    }
+}
+
+TEST(ExrIo, RewriteCompressionIsTheInputsWhenExactElseZip) {
+  ImageMeta m;
+  m.format = "openexr";
+  m.pixel_type = "half";
+  m.compression = "piz";
+  EXPECT_EQ(exr_rewrite_compression(m), "piz");
+  m.compression = "dwab";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
+  m.compression = "b44";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
+  m.pixel_type = "float";
+  EXPECT_EQ(exr_rewrite_compression(m), "b44");
+  m.compression = "pxr24";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
+  m.format = "rgbe";  // Radiance "rle" is not EXR's
+  m.compression = "rle";
+  EXPECT_EQ(exr_rewrite_compression(m), "zip");
 }
 
 TEST(ExrIo, TruncatedFileIsDataError) {
