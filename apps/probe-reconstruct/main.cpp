@@ -225,13 +225,7 @@ int run_reconstruct(Options& o) {
   if (o.morning) co.morning = true;
   if (o.afternoon) co.morning = false;
   co.orientation_deg = c.orientation_deg;
-  CaptureContext cap;
-  try {
-    cap = resolve_capture(co, img.meta, seen, o.input);
-  } catch (const UsageError& e) {
-    if (seen) throw;
-    throw UsageError(std::string(e.what()) + " (" + lights_path + " holds no sun above the horizon)");
-  }
+  const CaptureContext cap = resolve_capture(co, img.meta, seen, o.input);
   for (const auto& w : cap.warnings) cli::warn(w);
   const ReconstructedSun sun = reconstruct_sun(cap, sun_seen, o.input);
   if (!sun.warning.empty()) cli::warn(sun.warning);

@@ -243,7 +243,7 @@ CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, c
                      "or --time");
   if (!when) {
     if (!seen)
-      throw UsageError("no extracted sun to derive the time of day from: give --time (on --date, or ISO 8601)");
+      throw DataError(input, "no extracted sun to derive the time of day from: give --time (on --date, or ISO 8601)");
     if (!orientation && file_orientation) {
       orientation = file_orientation;
       c.orientation_how = "the file's probe:orientation";
@@ -260,8 +260,8 @@ CaptureContext resolve_capture(const CaptureOptions& o, const ImageMeta& meta, c
                                " degrees): wrong place, time or zone, or nothing to reconstruct");
   if (!orientation && !seen) {
     if (!file_orientation)
-      throw UsageError("no extracted sun to derive the orientation from: give --orientation DEG (the compass "
-                       "azimuth the map's centre faces)");
+      throw DataError(input, "no extracted sun to derive the orientation from: give --orientation DEG (the compass "
+                             "azimuth the map's centre faces)");
     orientation = file_orientation;
     c.orientation_how = "the file's probe:orientation";
   }

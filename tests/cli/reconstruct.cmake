@@ -102,11 +102,12 @@ cli_test(reconstruct.no-extracted-sun-text RC 0
   CMD "${CUT40} && ${TOOLS_DIR}/probe-sun-extract -q --max-lights 0 s.exr -o c0.exr --lights-out c0.json > /dev/null && ${RC_} c0.exr --lights c0.json --lat 53.27 --lon 34.32 --time 2005-06-21T09:00:00Z --orientation 0"
   STDOUT "no sun was extracted: placed by the solar position
 ")
-# Without an extracted sun nothing can be derived: the time and orientation must be given.
-cli_test(reconstruct.no-extracted-sun-needs-time RC 64
+# Without an extracted sun nothing can be derived: the time and orientation must be given (the
+# probe holds no sun to derive them from: a data error, as for any probe without what a rule needs).
+cli_test(reconstruct.no-extracted-sun-needs-time RC 65
   CMD "${CUT40} && ${TOOLS_DIR}/probe-sun-extract -q --max-lights 0 s.exr -o c0.exr --lights-out c0.json > /dev/null && ${RC_} c0.exr --lights c0.json --lat 53.27 --lon 34.32 --date 2005-06-21 -o o.exr"
-  STDERR "no extracted sun to derive the time of day from: give --time .*holds no sun above the horizon" CHECK "test ! -e o.exr")
-cli_test(reconstruct.no-extracted-sun-needs-orientation RC 64
+  STDERR "\"c0.exr\": no extracted sun to derive the time of day from: give --time" CHECK "test ! -e o.exr")
+cli_test(reconstruct.no-extracted-sun-needs-orientation RC 65
   CMD "${CUT40} && ${TOOLS_DIR}/probe-sun-extract -q --max-lights 0 s.exr -o c0.exr --lights-out c0.json > /dev/null && ${RC_} c0.exr --lights c0.json --lat 53.27 --lon 34.32 --time 2005-06-21T09:00:00Z"
   STDERR "no extracted sun to derive the orientation from: give --orientation DEG")
 cli_test(reconstruct.never-that-high RC 65
@@ -116,7 +117,7 @@ cli_test(reconstruct.no-place RC 64 CMD "${CUT40} && ${RC_} c.exr --lights c.jso
   STDERR "where was the probe taken")
 cli_test(reconstruct.no-date RC 64 CMD "${CUT40} && ${RC_} c.exr --lights c.json --lat 53 --lon 34"
   STDERR "when was the probe taken")
-cli_test(reconstruct.no-sun RC 64
+cli_test(reconstruct.no-sun RC 65
   CMD "${TOOLS_DIR}/probe-sky -o s.exr --sun-elevation 40 --no-sun --width 256 > /dev/null && ${TOOLS_DIR}/probe-sun-extract s.exr -o c.exr --lights-out c.json > /dev/null && ${RC_} c.exr --lights c.json --lat 53 --lon 34 --date 2005-06-21"
   STDERR "no extracted sun to derive the time of day from")
 # A sky no CIE sky describes (100 % noise on every pixel): the fit says so.

@@ -90,7 +90,7 @@ struct CaptureContext {
 // the date or is below the horizon at the instant.
 // Without an extracted sun (nullopt: none was found, or it is not the sun) nothing can be
 // derived: the time must be given (or in the file), and the orientation given or a non-zero
-// probe:orientation in the file; UsageError saying so otherwise.
+// probe:orientation in the file; DataError naming `input` saying which to give otherwise.
 struct SeenSun {
   double azimuth_deg = 0.0, elevation_deg = 0.0;  // map frame (degrees)
 };
