@@ -4,13 +4,16 @@
 #include "probe/exr_io.h"
 #include "probe/format.h"
 #include "probe/image_io.h"
+#include "probe/limits.h"
 #include "probe/version.h"
 
 #include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <new>
 
@@ -102,8 +105,7 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets) {
     app.add_option("--nan", o.nan, "NaN/Inf pixels: error (exit 65) or zero")
         ->check(CLI::IsMember({"error", "zero"}))
         ->capture_default_str();
-    app.add_option("--threads", o.threads, "Worker threads (default 0: one per core)")
-        ->check(CLI::NonNegativeNumber);
+    add_threads_option(app, o.threads);
   }
   if (sets & kReportOptions) {
     app.add_flag("--json", o.json, "Machine-readable results on stdout, one JSON object per line");
@@ -114,6 +116,16 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets) {
     p->excludes(np);
     app.get_option("--quiet")->excludes("--verbose");
   }
+}
+
+CLI::Option* add_threads_option(CLI::App& app, int& threads) {
+  return app.add_option("--threads", threads, "Worker threads (default 0: one per core)")
+      ->check(CLI::Range(0, kMaxThreads));
+}
+
+void check_output_size(long long width, long long height, const std::string& option) {
+  const std::string problem = pixel_limit_problem(width, height);
+  if (!problem.empty()) throw UsageError(option + ": " + problem);
 }
 
 const std::vector<std::string>& command_line() { return g_args; }
@@ -141,12 +153,50 @@ void install_signal_cleanup() {
   }
 }
 
-}  // namespace
+// Why: CLI11 converts "nan", "inf" and "1e999" into doubles, and CLI::Range lets NaN through
+// (every comparison with it is false); a NaN option becomes NaN pixels or null JSON far away.
+// Options are typed by CLI11 ("FLOAT", "UINT", then ":" and their validators' descriptions).
+void refuse_non_finite(CLI::App& app) {
+  const CLI::Validator finite(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        if (CLI::detail::lexical_cast(text, v) && !std::isfinite(v)) return "must be a finite number, not " + text;
+        return {};
+      },
+      "");
+  const CLI::Validator unsigned_value(
+      [](std::string& text) -> std::string {
+        if (text.find('-') != std::string::npos) return "must not be negative: " + text;
+        return {};
+      },
+      "");
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string type = opt->get_type_name();
+    if (type.rfind("FLOAT", 0) == 0) opt->check(finite);
+    else if (type.rfind("UINT", 0) == 0) opt->check(unsigned_value);
+  }
+}
 
-int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  g_args.assign(argv + (argc > 0 ? 1 : 0), argv + argc);
-  app.set_version_flag("--version", std::string(app.get_name()) + " " + kVersion);
-  set_tool_name(app.get_name());
+// Flushes standard output; false (errno set) when a write to it failed.
+bool flush_stdout() {
+  errno = 0;
+  std::cout.flush();
+  const bool ok = std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout);
+  if (!ok && errno == 0) errno = EIO;
+  return ok;
+}
+
+// The exit status once standard output is flushed: 74 if it failed (a check that failed, 1, is
+// reported as the output lost too; an earlier error keeps its own status).
+int finish(int status) {
+  if (flush_stdout()) return status;
+  const int err = errno;
+  std::cerr << g_name << ": error: \"-\": cannot write standard output: " << std::strerror(err) << "\n";
+  return status == kExitOk || status == kExitCheckFailed ? kExitIo : status;
+}
+
+int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  refuse_non_finite(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -175,6 +225,15 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     std::cerr << g_name << ": internal error: " << e.what() << "\n";
     return kExitInternal;
   }
+}
+
+}  // namespace
+
+int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  g_args.assign(argv + (argc > 0 ? 1 : 0), argv + argc);
+  app.set_version_flag("--version", std::string(app.get_name()) + " " + kVersion);
+  set_tool_name(app.get_name());
+  return finish(parse_and_run(app, argc, argv, body));
 }
 
 void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta) {

@@ -50,8 +50,16 @@ enum CommonSet : unsigned {
   kReportOptions = 8,      // --json -q -v --progress --no-progress
 };
 void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets);
+// --threads N, 0 … kMaxThreads (probe/limits.h); part of kIoOptions, for tools without them.
+CLI::Option* add_threads_option(CLI::App& app, int& threads);
+
+// UsageError naming `option` when a width × height output image is beyond kMaxPixels.
+void check_output_size(long long width, long long height, const std::string& option);
 
 // Parses argv and runs body; returns the exit status (DESIGN §6). Never lets an exception out.
+// Every floating-point option refuses NaN and infinities, and every unsigned one a minus sign
+// (CLI11 accepts both), with a usage error (64). Standard output is flushed at the end: a write
+// that failed (a full disk, a closed pipe) makes the status 74, even after --help.
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 // The arguments run() was given (without the program name), for lights' history.
 const std::vector<std::string>& command_line();

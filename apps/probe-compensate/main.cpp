@@ -7,6 +7,7 @@
 #include "probe/compensate.h"
 #include "probe/daylight.h"
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/exr_io.h"
 #include "probe/lights.h"
 #include "probe/photometry.h"
@@ -116,9 +117,9 @@ int run_compensate(Options& o) {
     throw UsageError("output is the input file; write the baked map elsewhere", o.output);
   if (o.output.empty() && o.lights_out.empty()) cli::note("neither --lights-out nor --bake -o: reporting only");
   // Both outputs are created now, so an unwritable target fails (73) before the work.
-  std::unique_ptr<AtomicOutput> image_out, lights_out;
-  if (!o.output.empty()) image_out = std::make_unique<AtomicOutput>(o.output);
-  if (!o.lights_out.empty()) lights_out = std::make_unique<AtomicOutput>(o.lights_out);
+  OutputSet outputs;
+  AtomicOutput* image_out = outputs.add(o.output, "-o");
+  AtomicOutput* lights_out = outputs.add(o.lights_out, "--lights-out");
 
   std::optional<LightsDocument> given;
   if (o.lights) given = read_lights(*o.lights);  // before the map: a bad document fails fast
@@ -214,7 +215,9 @@ int run_compensate(Options& o) {
     const bool exr_out = o.output == "-" || extension_of(o.output) == "exr";
     bool patched = false;
     if (exr_out && o.input != "-" && img.meta.format == "openexr")
-      patched = write_exr_patched(image_out->temp_path(), o.input, img, baked ? baked->rows : std::vector<int>{});
+      image_out->write([&](const std::string& temp) {
+        patched = write_exr_patched(temp, o.input, img, baked ? baked->rows : std::vector<int>{});
+      });
     if (patched) {
       cli::note("\"" + o.output + "\": the cut map's chunks copied, only those with the disk re-encoded");
     } else {
@@ -225,9 +228,8 @@ int run_compensate(Options& o) {
       for (const auto& n : write_image(*image_out, img, wo)) cli::note("\"" + o.output + "\": " + n);
     }
   }
-  if (lights_out) write_lights(lights_out->temp_path(), doc);
-  if (image_out) image_out->commit();
-  if (lights_out) lights_out->commit();
+  if (lights_out) write_lights(*lights_out, doc);
+  outputs.commit();
 
   const bool stdout_taken = o.output == "-" || o.lights_out == "-";
   if (c.json) {
@@ -249,7 +251,7 @@ int run_compensate(Options& o) {
       j["compass_azimuth_deg"] = round6(std::fmod(subject->azimuth_deg + orientation + 720.0, 360.0));
     }
     if (baked) j["baked"] = details["baked"];
-    (stdout_taken ? std::cerr : std::cout) << j.dump() << "\n";
+    (stdout_taken ? std::cerr : std::cout) << json_text(j) << "\n";
     return kExitOk;
   }
   if (stdout_taken && c.quiet) return kExitOk;

@@ -4,6 +4,7 @@
 
 #include "probe/colorspace.h"
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/photometry.h"
 #include "probe/preview.h"
 #include "probe/resample.h"
@@ -97,6 +98,7 @@ int convert(const Options& o) {
     oh = in_layout.height();
   } else {
     output_size(o, in_layout, to, &ow, &oh);
+    cli::check_output_size(ow, oh, "--width");
   }
   Layout out_layout = [&] {
     try {
@@ -126,7 +128,7 @@ int convert(const Options& o) {
     po.exposure_ev = o.preview_exposure;
     po.auto_exposure = o.preview_auto;
     po.colorspace = colorspace_in;
-    write_preview(out.temp_path(), result, po);
+    out.write([&](const std::string& temp) { write_preview(temp, result, po); });
   } else {
     if (o.colorspace_out) {
       convert_colorspace(result, colorspace_in, *o.colorspace_out);
@@ -162,7 +164,7 @@ int convert(const Options& o) {
     j["horizontal_illuminance_lux_in"] = e_in;
     j["horizontal_illuminance_lux_out"] = e_out;
     j["energy_ratio_out_in"] = energy_ratio;
-    std::cout << j.dump() << "\n";
+    std::cout << json_text(j) << "\n";
   } else {
     const double change = (e_in > 0 ? e_out / e_in - 1.0 : 0.0) * 100.0;  // per cent, signed
     std::cout << o.input << " (" << layout_name(in_layout.kind()) << " " << in_layout.width() << "x"

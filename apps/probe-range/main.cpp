@@ -3,6 +3,7 @@
 #include "tool.h"
 
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/extract.h"
 #include "probe/photometry.h"
 #include "probe/range.h"
@@ -260,7 +261,7 @@ int run_range(Options& o) {
       ++failed_checks;
       if (worst == kExitOk) worst = kExitCheckFailed;
     }
-    if (c.json) std::cout << row.j.dump() << "\n";
+    if (c.json) std::cout << json_text(row.j) << "\n";
     else if (o.tsv) {
       std::string line;
       for (const auto& cell : row.cells) line += (line.empty() ? "" : "\t") + cell;

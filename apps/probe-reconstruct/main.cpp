@@ -6,6 +6,7 @@
 
 #include "probe/capture_context.h"
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/exr_io.h"
 #include "probe/lights.h"
 #include "probe/photometry.h"
@@ -175,9 +176,9 @@ int run_reconstruct(Options& o) {
   ro.sky_point = o.sky_point;
   ro.sky_pixel = o.sky_pixel;
   if (o.daylight) ro.daylight = *o.daylight == "clear" ? IesSky::kClear : IesSky::kPartlyCloudy;
-  std::unique_ptr<AtomicOutput> image_out, lights_out;
-  if (!o.output.empty()) image_out = std::make_unique<AtomicOutput>(o.output);
-  if (!o.lights_out.empty()) lights_out = std::make_unique<AtomicOutput>(o.lights_out);
+  OutputSet outputs;
+  AtomicOutput* image_out = outputs.add(o.output, "-o");
+  AtomicOutput* lights_out = outputs.add(o.lights_out, "--lights-out");
 
   // Inputs: the cut probe and its lights.
   Image img = read_image(o.input, c.read_options());
@@ -260,23 +261,22 @@ int run_reconstruct(Options& o) {
     // Why patch: only the replaced rows need re-encoding; the rest, and every attribute (the
     // capture metadata too), is copied as it was.
     if (exr_out && o.input != "-" && img.meta.format == "openexr")
-      patched = write_exr_patched(image_out->temp_path(), o.input, img, r.replaced_rows);
+      image_out->write([&](const std::string& temp) { patched = write_exr_patched(temp, o.input, img, r.replaced_rows); });
     if (!patched) {
       WriteOptions wo;
       wo.half = img.meta.pixel_type == "half";
       for (const auto& n : write_image(*image_out, img, wo)) cli::note("\"" + o.output + "\": " + n);
     }
   }
-  if (lights_out) write_lights(lights_out->temp_path(), doc);
-  if (image_out) image_out->commit();
-  if (lights_out) lights_out->commit();
+  if (lights_out) write_lights(*lights_out, doc);
+  outputs.commit();
 
   const bool stdout_taken = o.output == "-" || o.lights_out == "-";
   std::ostream& os = stdout_taken ? std::cerr : std::cout;
   if (c.json) {
     rep["output"] = o.output;
     rep["lights_out"] = o.lights_out;
-    os << rep.dump() << "\n";
+    os << json_text(rep) << "\n";
     return kExitOk;
   }
   if (stdout_taken && c.quiet) return kExitOk;

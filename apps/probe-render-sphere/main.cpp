@@ -4,6 +4,7 @@
 #include "tool.h"
 
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/lights.h"
 #include "probe/photometry.h"
 #include "probe/preview.h"
@@ -176,7 +177,7 @@ int validate(const Options& o, const Lit& l) {
   }
   j["points"] = pts;
   j["pass"] = status == kExitOk;
-  if (c.json) std::cout << j.dump() << "\n";
+  if (c.json) std::cout << json_text(j) << "\n";
   else if (status != kExitOk) cli::warn("\"" + l.path + "\": validation failed: relative error above " + num(100 * o.tolerance, 3) + " %");
   return status;
 }
@@ -195,8 +196,8 @@ Image side_by_side(const Image& a, const Image& b, double b_scale) {
 }
 
 // Writes the image (-o) and its preview (--png), each only if asked for; both were opened.
-void write_outputs(const Options& o, const Image& img, std::unique_ptr<AtomicOutput>& out,
-                   std::unique_ptr<AtomicOutput>& png_out) {
+void write_outputs(const Options& o, const Image& img, OutputSet& outputs, AtomicOutput* out,
+                   AtomicOutput* png_out) {
   if (out) {
     WriteOptions wo;
     wo.half = false;
@@ -208,10 +209,9 @@ void write_outputs(const Options& o, const Image& img, std::unique_ptr<AtomicOut
     po.exposure_ev = o.exposure_ev.value_or(0.0);
     po.colorspace = img.meta.colorspace.value_or("lin_rec709");
     po.threads = o.common.threads;
-    write_preview(png_out->temp_path(), img, po);
+    png_out->write([&](const std::string& temp) { write_preview(temp, img, po); });
   }
-  if (out) out->commit();
-  if (png_out) png_out->commit();
+  outputs.commit();
 }
 
 // --side-by-side A B: two rendered images (of the same height) in one, like --compare but
@@ -221,9 +221,9 @@ int compose(const Options& o) {
   if (!o.input.empty() || !o.compare.empty() || o.validate)
     throw UsageError("--side-by-side takes two rendered images instead of a probe (not with a probe, --compare or --validate)");
   if (o.output.empty() && o.png.empty()) throw UsageError("--side-by-side needs -o and/or --png");
-  std::unique_ptr<AtomicOutput> out, png_out;
-  if (!o.output.empty()) out = std::make_unique<AtomicOutput>(o.output);
-  if (!o.png.empty()) png_out = std::make_unique<AtomicOutput>(o.png);
+  OutputSet outputs;
+  AtomicOutput* out = outputs.add(o.output, "-o");
+  AtomicOutput* png_out = outputs.add(o.png, "--png");
   ReadOptions ro = c.read_options();
   std::vector<Image> imgs;
   for (const std::string& path : o.side_by_side) {
@@ -243,7 +243,7 @@ int compose(const Options& o) {
   if (std::abs(scale - 1) > 1e-9) cli::note("\"" + o.side_by_side[1] + "\": shown in the first image's units (x" + num(scale, 6) + ")");
   Image img = side_by_side(a, b, scale);
   if (!img.meta.colorspace) img.meta.colorspace = c.colorspace ? *c.colorspace : std::string("lin_rec709");
-  write_outputs(o, img, out, png_out);
+  write_outputs(o, img, outputs, out, png_out);
   return kExitOk;
 }
 
@@ -257,12 +257,13 @@ int run_render(Options& o) {
     if (o.output.empty()) throw UsageError("--make-table needs -o TABLE");
     const BrdfTable t = make_brdf_table(o.make_table, s.albedo, s.roughness);
     AtomicOutput out(o.output);
-    {
-      std::ofstream f(out.temp_path(), std::ios::binary);
+    out.write([&](const std::string& temp) {
+      std::ofstream f(temp, std::ios::binary);
       f << dump_brdf_table(t, "probe-render-sphere --make-table " + o.make_table + " --albedo " + num(s.albedo, 6) +
                                   " --roughness " + num(s.roughness, 6));
-      if (!f) throw IoError(kExitIo, o.output, "write failed");
-    }
+      f.close();
+      if (!f) throw IoError(kExitIo, temp, "write failed");
+    });
     out.commit();
     return kExitOk;
   }
@@ -282,9 +283,9 @@ int run_render(Options& o) {
   if (!(o.tolerance > 0)) throw UsageError("--tolerance must be positive");
   if (!o.compare_lights.empty() && o.compare.empty()) throw UsageError("--compare-lights needs --compare");
   if (o.validate_samples < 1000) throw UsageError("--validate-samples must be at least 1000");
-  std::unique_ptr<AtomicOutput> out, png_out;
-  if (!o.output.empty()) out = std::make_unique<AtomicOutput>(o.output);  // fail early (73)
-  if (!o.png.empty()) png_out = std::make_unique<AtomicOutput>(o.png);
+  OutputSet outputs;  // every output created now: an unwritable one fails early (73)
+  AtomicOutput* out = outputs.add(o.output, "-o");
+  AtomicOutput* png_out = outputs.add(o.png, "--png");
 
   std::vector<std::unique_ptr<Lit>> lit;
   lit.push_back(load(o, o.input, o.lights, nullptr));
@@ -319,7 +320,7 @@ int run_render(Options& o) {
     Image img = imgs.size() == 1 ? std::move(imgs.front()) : side_by_side(imgs[0], imgs[1], lit[1]->k / lit[0]->k);
     img.meta.nits_per_unit = lit[0]->k;
     img.meta.colorspace = c.colorspace ? *c.colorspace : lit[0]->env.meta.colorspace.value_or("lin_rec709");
-    write_outputs(o, img, out, png_out);
+    write_outputs(o, img, outputs, out, png_out);
   }
   return status;
 }

@@ -9,6 +9,7 @@
 #include "probe/colorspace.h"
 #include "probe/daylight.h"
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/instant.h"
 #include "probe/lights.h"
 #include "probe/place.h"
@@ -145,7 +146,9 @@ int run_sky(const Options& o) {
   const double sun_elevation_deg = when ? 90.0 - when->position.zenith_deg : *o.sun_elevation_deg;
   const double sun_azimuth_deg = when ? when->position.azimuth_deg : o.sun_azimuth_deg.value_or(180.0);
   const std::optional<int> doy = when ? std::optional<int>(when->day_of_year) : o.day_of_year;
-  AtomicOutput out(o.output);  // fail early (73)
+  OutputSet outputs;  // every output created now: an unwritable one fails early (73)
+  AtomicOutput& out = *outputs.add(o.output, "-o");
+  AtomicOutput* truth_out = o.truth ? outputs.add(*o.truth, "--truth") : nullptr;
   const double orientation = c.resolve_orientation(ImageMeta{});
   const double alpha = sun_elevation_deg * kDeg;
   const double map_azimuth = sun_azimuth_deg - orientation;  // compass = map + orientation
@@ -186,6 +189,7 @@ int run_sky(const Options& o) {
   int w = 0, h = 0;
   const LayoutKind kind = parse_layout(o.layout);
   default_size(kind, o.width, &w, &h);
+  cli::check_output_size(w, h, "--width");
   const Layout layout(kind, w, h);
   Image img;
   const SkyTruth t = render_sky(layout, spec, &img);
@@ -196,11 +200,18 @@ int run_sky(const Options& o) {
                                     o.elevation_m ? o.elevation_m : when->place.elevation_m, &img.meta))
     cli::warn("no capture date written: its year is outside 0000…9999");
   if (o.defects.any()) apply_defects(layout, o.defects, t.ground_luminance_nits / o.nits_per_unit, &img);
+  // Why after rendering: the pixel values are products of many options (illuminances, the sun's
+  // size, --nits-per-unit, --exposure-ev); what matters is that none left a float's range.
+  for (int ch = 0; ch < 3; ++ch)
+    for (std::size_t i = 0; i < img.pixel_count(); ++i)
+      if (!std::isfinite(img.plane(ch)[i]))
+        throw UsageError("these options make pixel values beyond a 32-bit float's range (3.4e38): lower "
+                         "--sun-illuminance, --sky-illuminance, --zenith-luminance or --exposure-ev, or raise "
+                         "--nits-per-unit or --sun-diameter-deg");
   WriteOptions wo;
   wo.half = !o.float_out;
   wo.compression = o.compression;
   for (const auto& n : write_image(out, img, wo)) cli::note(n);
-  out.commit();
 
   LightsDocument doc;
   doc.probe.file = o.output;
@@ -258,7 +269,8 @@ int run_sky(const Options& o) {
   truth["defects"] = d;
   doc.extra["truth"] = truth;
   doc.append_history("probe-sky", cli::command_line());
-  if (o.truth) write_lights(*o.truth, doc);
+  if (truth_out) write_lights(*truth_out, doc);
+  outputs.commit();
 
   if (c.json) {
     json j = truth;
@@ -266,7 +278,7 @@ int run_sky(const Options& o) {
     j["layout"] = doc.probe.layout;
     j["width"] = w;
     j["height"] = h;
-    std::cout << j.dump() << "\n";
+    std::cout << json_text(j) << "\n";
   } else {
     std::cout << o.output << ": " << spec.sky.name() << " sky, sun at " << sun_elevation_deg << " deg elevation, "
               << sun_azimuth_deg << " deg azimuth; " << layout_name(kind) << " " << w << "x" << h << "\n";
@@ -349,7 +361,6 @@ int main(int argc, char** argv) {
   cli::add_common_options(app, o.common, cli::kReportOptions);
   app.add_option("--orientation", o.common.orientation_deg,
                  "Compass azimuth the map centre faces (default 0: north)");
-  app.add_option("--threads", o.common.threads, "Worker threads (default 0: one per core)")
-      ->check(CLI::NonNegativeNumber);
+  cli::add_threads_option(app, o.common.threads);
   return cli::run(app, argc, argv, [&] { return run_sky(o); });
 }

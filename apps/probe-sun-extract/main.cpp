@@ -4,6 +4,7 @@
 #include "tool.h"
 
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/exr_io.h"
 #include "probe/extract.h"
 #include "probe/lights.h"
@@ -100,9 +101,9 @@ int run_extract(Options& o) {
     throw UsageError("--min-illuminance-lux must be a non-negative number");
   e.threads = c.threads;
   // Both outputs are created now, so an unwritable target fails (73) before the work.
-  std::unique_ptr<AtomicOutput> image_out, lights_out;
-  if (!o.output.empty()) image_out = std::make_unique<AtomicOutput>(o.output);
-  if (!o.lights_out.empty()) lights_out = std::make_unique<AtomicOutput>(o.lights_out);
+  OutputSet outputs;
+  AtomicOutput* image_out = outputs.add(o.output, "-o");
+  AtomicOutput* lights_out = outputs.add(o.lights_out, "--lights-out");
 
   auto src = open_image(o.input, c.read_options());
   const Layout layout = c.resolve_layout(o.input, src->width(), src->height(), src->meta().layout);
@@ -157,7 +158,7 @@ int run_extract(Options& o) {
       std::vector<int> rows;
       for (const auto& s : res.sources)
         for (auto p : s.pixels) rows.push_back(static_cast<int>(p / layout.width()));
-      patched = write_exr_patched(image_out->temp_path(), o.input, img, rows);
+      image_out->write([&](const std::string& temp) { patched = write_exr_patched(temp, o.input, img, rows); });
       if (patched) cli::note("\"" + o.output + "\": the input's chunks copied, " + "only those with cut pixels re-encoded");
     }
     if (!patched) {
@@ -170,12 +171,8 @@ int run_extract(Options& o) {
       for (const auto& n : write_image(*image_out, img, wo)) cli::note("\"" + o.output + "\": " + n);
     }
   }
-  if (lights_out) {
-    write_lights(lights_out->temp_path(), doc);
-  }
-  // Commit the image first: the lights name it.
-  if (image_out) image_out->commit();
-  if (lights_out) lights_out->commit();
+  if (lights_out) write_lights(*lights_out, doc);
+  outputs.commit();  // the image first: the lights name it
 
   const double k = nits.nits_per_unit;
   const bool stdout_taken = o.output == "-" || o.lights_out == "-";
@@ -218,7 +215,7 @@ int run_extract(Options& o) {
                       {"radius_deg", round6(g.radius_deg)}});
     }
     j["segments"] = segs;
-    (stdout_taken ? std::cerr : std::cout) << j.dump() << "\n";
+    (stdout_taken ? std::cerr : std::cout) << json_text(j) << "\n";
     return kExitOk;
   }
   if (stdout_taken && c.quiet) return kExitOk;  // the summary is a diagnostic then

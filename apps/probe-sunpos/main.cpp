@@ -5,9 +5,11 @@
 
 #include "probe/atmosphere.h"
 #include "probe/error.h"
+#include "probe/json_text.h"
 #include "probe/instant.h"
 #include "probe/place.h"
 #include "probe/solar_position.h"
+#include "probe/text_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -214,7 +216,7 @@ class Filter {
     j["sunset_utc"] = instant(day->sunset);
     j["transit_elevation_deg"] = day->transit ? json(round_to(day->transit_elevation_deg, p)) : json(nullptr);
     if (!comment.empty()) j["comment"] = comment;
-    return j.dump();
+    return json_text(j);
   }
 
  private:
@@ -279,6 +281,32 @@ int run_sunpos(const Options& o) {
                                 std::pair{"--pressure", o.pressure_hpa.value_or(1013.25)}})
     if (!std::isfinite(v)) throw UsageError(std::string(name) + " must be a finite number");
   if (o.pressure_hpa && !(*o.pressure_hpa > 0.0)) throw UsageError("--pressure must be positive");
+  // Why now: SPA refuses these values on every line, so each line would be an ERROR (exit 1)
+  // when it is the option that is wrong (64). J2000.0 noon is inside every range.
+  const auto spa_accepts = [](const std::string& option, const Site& site, const TimeScales& scales) {
+    try {
+      solar_position(instant_from_julian_day(2451545.0), site, scales);
+    } catch (const UsageError& e) {
+      throw UsageError(option + ": " + e.what());
+    }
+  };
+  {
+    Site site;
+    site.elevation_m = o.elevation_m;
+    spa_accepts("--elevation", site, TimeScales{});
+    site = Site{};
+    site.temperature_c = o.temperature_c;
+    spa_accepts("--temperature", site, TimeScales{});
+    site = Site{};
+    site.pressure_hpa = o.pressure_hpa.value_or(site.pressure_hpa);
+    spa_accepts("--pressure", site, TimeScales{});
+    TimeScales scales;
+    scales.dut1_s = o.dut1_s;
+    spa_accepts("--dut1", Site{}, scales);
+    scales = TimeScales{};
+    if (o.delta_t_s) scales.delta_t_s = *o.delta_t_s;
+    spa_accepts("--delta-t", Site{}, scales);
+  }
   if (!o.tz.empty()) parse_time("2000-01-01T12:00", o.tz);  // an unknown zone is a usage error now
   if (o.input_string && !o.inputs.empty()) throw UsageError("give input files or --input-string, not both");
   // Open every input first: a missing file stops the run before any output (exit 66).
@@ -300,6 +328,7 @@ int run_sunpos(const Options& o) {
       streams.emplace_back();
       continue;
     }
+    check_text_input(path);
     auto f = std::make_unique<std::ifstream>(path);
     if (!*f) throw IoError(kExitNoInput, path, std::strerror(errno));
     streams.push_back(std::move(f));
@@ -328,7 +357,7 @@ int run_sunpos(const Options& o) {
         ++bad;
         const std::string where = names[s] == "-" || names[s] == "--input-string" ? "" : names[s] + ":";
         if (o.json)
-          std::cout << json{{"error", e.what()}, {"input", line}, {"line", line_no}}.dump() << "\n";
+          std::cout << json_text(json{{"error", e.what()}, {"input", line}, {"line", line_no}}) << "\n";
         else
           std::cout << "ERROR: " << e.what() << "\n";
         cli::note(where + "line " + std::to_string(line_no) + ": " + e.what());

@@ -139,8 +139,10 @@ Compensation decide_compensation(const LightsDocument& doc, double sky_horizonta
   if (force && !(l.elevation_deg > 0.0))
     throw DataError(lights_path, "--mode force: " + number + " is at or below the horizon (elevation " +
                                      format_fixed(l.elevation_deg, 2) + "°): it has no horizontal illuminance to scale");
-  if (force && !(l.illuminance_lux > 0.0))
-    throw DataError(lights_path, "--mode force: " + number + " has no illuminance to scale");
+  // Why every mode: a sun of 0 lx has no ratio to compare and no scale (×inf) to apply.
+  if (!(l.illuminance_lux > 0.0))
+    throw DataError(lights_path, (force ? "--mode force: " : "") + number + " has no illuminance to scale (lights[" +
+                                     std::to_string(c.light) + "].illuminance_lux is 0 or missing)");
   if (force && !(sky_horizontal_lux > 0.0))
     throw DataError(lights_path, "--mode force: the cut map's sky is black: R × 0 would remove the sun");
 

@@ -211,9 +211,13 @@ class ExrSource final : public RowSource {
     } else {
       throw DataError(path_, "part " + std::to_string(part_) + " has no R, G, B or Y channels");
     }
+    for (int c = 0; c < channel_count_; ++c) {
+      const Imf::Channel* sub = ch.findChannel(channels_[c].c_str());
+      if (sub->xSampling != 1 || sub->ySampling != 1)
+        throw DataError(path_, "channel " + channels_[c] + " is subsampled (x " + std::to_string(sub->xSampling) +
+                                   ", y " + std::to_string(sub->ySampling) + "): not supported");
+    }
     const Imf::Channel* first = ch.findChannel(channels_[0].c_str());
-    if (first->xSampling != 1 || first->ySampling != 1)
-      throw DataError(path_, "subsampled channels are not supported");
     meta_.pixel_type = first->type == Imf::HALF ? "half" : first->type == Imf::FLOAT ? "float" : "uint";
     if (count > meta_.source_channels)
       meta_.extra["exr:otherChannels"] = std::to_string(count - meta_.source_channels);

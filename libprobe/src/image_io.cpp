@@ -2,6 +2,8 @@
 
 #include "probe/error.h"
 #include "probe/exr_io.h"
+#include "probe/format.h"
+#include "probe/limits.h"
 #include "probe/oiio_plugin.h"
 #include "probe/pfm.h"
 #include "probe/rgbe.h"
@@ -142,7 +144,20 @@ CheckedSource::CheckedSource(std::unique_ptr<RowSource> inner, std::string path,
     : inner_(std::move(inner)), path_(std::move(path)), opt_(opt) {
   width_ = inner_->width();
   height_ = inner_->height();
+  const std::string too_big = pixel_limit_problem(width_, height_);
+  if (!too_big.empty()) throw DataError(path_, too_big);
   meta_ = inner_->meta();
+  // Why here: every tool reads its probes through this class, and a number the file got wrong
+  // (inf, NaN, 0) would otherwise become NaN pixels or null JSON far from its cause.
+  const auto check = [&](const std::optional<double>& v, const char* name, bool positive) {
+    if (v && !(std::isfinite(*v) && (!positive || *v > 0.0)))
+      throw DataError(path_, std::string("its ") + name + " is " + format_sig(*v, 6) + ", not a " +
+                                 (positive ? "positive " : "") + "finite number");
+  };
+  check(meta_.nits_per_unit, "probe:nitsPerUnit", true);
+  check(meta_.white_luminance, "whiteLuminance", true);
+  check(meta_.radiance_exposure, "EXPOSURE", true);
+  check(meta_.orientation_deg, "probe:orientation", false);
   const std::string& t = meta_.pixel_type;
   const bool integer = t == "uint8" || t == "uint16" || t == "int8" || t == "int16";
   if (integer && !opt_.allow_ldr)
@@ -272,23 +287,63 @@ void unlink_pending_outputs() noexcept {
     if (char* p = slot.load()) ::unlink(p);
 }
 
+namespace {
+
+std::string temp_directory() {
+  const char* t = std::getenv("TMPDIR");
+  return t && *t ? t : "/tmp";
+}
+
+// path with its symbolic links followed to the last name they lead to (which need not exist:
+// a dangling link names the file to create). Why a loop, not realpath(3): realpath fails on a
+// dangling link, and we want to replace the link's target, not the link.
+std::string follow_links(const std::string& path) {
+  std::string p = path;
+  for (int hops = 0; hops < 40; ++hops) {  // Why 40: Linux's own limit (MAXSYMLINKS)
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
+    std::vector<char> buf(static_cast<std::size_t>(st.st_size > 0 ? st.st_size : 255) + 1);
+    const ssize_t n = ::readlink(p.c_str(), buf.data(), buf.size());
+    if (n < 0) throw IoError(kExitCantCreate, path, std::string("cannot follow the link: ") + strerror(errno));
+    const std::string link(buf.data(), static_cast<std::size_t>(n));
+    p = !link.empty() && link[0] == '/' ? link : directory_of(p) + "/" + link;
+  }
+  throw IoError(kExitCantCreate, path, "cannot create output: too many levels of symbolic links");
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  if (from.empty()) return s;
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
 AtomicOutput::AtomicOutput(std::string target) : target_(std::move(target)) {
   std::string dir, ext;
   if (target_ == "-") {
-    const char* t = std::getenv("TMPDIR");
-    dir = t && *t ? t : "/tmp";
+    stream_ = true;
+    dest_ = key_ = "-";
+    dir = temp_directory();
     ext = ".exr";
   } else {
+    dest_ = follow_links(target_);
     struct stat st {};
-    if (::stat(target_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-      throw IoError(kExitCantCreate, target_, "cannot create output: it is a directory");
-    dir = directory_of(target_);
+    if (::stat(dest_.c_str(), &st) == 0) {
+      if (S_ISDIR(st.st_mode)) throw IoError(kExitCantCreate, target_, "cannot create output: it is a directory");
+      stream_ = !S_ISREG(st.st_mode);
+    }
+    char* real_dir = ::realpath(directory_of(dest_).c_str(), nullptr);
+    key_ = real_dir ? std::string(real_dir) + "/" + base_of(dest_) : dest_;
+    std::free(real_dir);
+    dir = stream_ ? temp_directory() : directory_of(dest_);
     const std::string e = extension_of(target_);
     ext = e.empty() ? "" : "." + e;
   }
   // Hidden name with the real extension: OIIO picks writers by extension, and a glob such as
   // *.exr in a Makefile never sees the temporary.
-  std::string tmpl = dir + "/." + (target_ == "-" ? std::string("probe-stdout") : base_of(target_)) +
+  std::string tmpl = dir + "/." + (target_ == "-" ? std::string("probe-stdout") : base_of(dest_)) +
                      ".XXXXXX" + ext;
   std::vector<char> name(tmpl.begin(), tmpl.end());
   name.push_back('\0');
@@ -305,7 +360,30 @@ AtomicOutput::~AtomicOutput() {
   if (!committed_) untrack_pending(temp_);
 }
 
-void AtomicOutput::commit() {
+void AtomicOutput::write(const std::function<void(const std::string& temp)>& write) {
+  // Why: a writer's message names the file it wrote, our hidden temporary; the user knows the
+  // target (or "-").
+  const auto named = [&](const Error& e) { return replace_all(e.what(), temp_, target_); };
+  try {
+    write(temp_);
+  } catch (const UsageError& e) {
+    throw UsageError(named(e));
+  } catch (const DataError& e) {
+    throw DataError("", named(e));
+  } catch (const Error& e) {
+    throw IoError(e.exit_code(), "", named(e));
+  }
+}
+
+bool AtomicOutput::same_destination(const AtomicOutput& other) const {
+  return key_ == other.key_ || same_file(dest_, other.dest_);
+}
+
+void AtomicOutput::prepare() {
+  if (prepared_ || stream_) {
+    prepared_ = true;
+    return;
+  }
   const int fd = ::open(temp_.c_str(), O_RDONLY);
   if (fd < 0) throw IoError(kExitIo, target_, std::string("output vanished: ") + strerror(errno));
   if (::fsync(fd) != 0) {
@@ -313,54 +391,97 @@ void AtomicOutput::commit() {
     ::close(fd);
     throw IoError(kExitIo, target_, std::string("fsync: ") + strerror(err));
   }
-  if (target_ == "-") {
-    std::vector<char> buf(1 << 20);
-    ssize_t got;
-    while ((got = ::read(fd, buf.data(), buf.size())) > 0) {
-      ssize_t off = 0;
-      while (off < got) {
-        const ssize_t put = ::write(STDOUT_FILENO, buf.data() + off, static_cast<std::size_t>(got - off));
-        if (put < 0) {
-          if (errno == EINTR) continue;
-          const int err = errno;
-          ::close(fd);
-          throw IoError(kExitIo, "-", std::string("writing standard output: ") + strerror(err));
-        }
-        off += put;
-      }
-    }
-    ::close(fd);
-    untrack_pending(temp_);
-    ::unlink(temp_.c_str());
+  ::fchmod(fd, 0666 & ~process_umask());
+  ::close(fd);
+  prepared_ = true;
+}
+
+void AtomicOutput::publish() {
+  if (committed_) return;
+  if (!stream_) {
+    if (::rename(temp_.c_str(), dest_.c_str()) != 0)
+      throw IoError(kExitCantCreate, target_, std::string("cannot rename into place: ") + strerror(errno));
+    untrack_pending(temp_);  // (a signal in between unlinks a name that no longer exists)
     committed_ = true;
     return;
   }
-  ::fchmod(fd, 0666 & ~process_umask());
+  const int fd = ::open(temp_.c_str(), O_RDONLY);
+  if (fd < 0) throw IoError(kExitIo, target_, std::string("output vanished: ") + strerror(errno));
+  const int out = dest_ == "-" ? STDOUT_FILENO : ::open(dest_.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  if (out < 0) {
+    const int err = errno;
+    ::close(fd);
+    throw IoError(kExitCantCreate, target_, std::string("cannot open output: ") + strerror(err));
+  }
+  const auto fail = [&](const std::string& what, int err) {
+    ::close(fd);
+    if (out != STDOUT_FILENO) ::close(out);
+    throw IoError(kExitIo, target_, what + strerror(err));
+  };
+  std::vector<char> buf(1 << 20);
+  for (;;) {
+    const ssize_t got = ::read(fd, buf.data(), buf.size());
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      fail("reading back the output: ", errno);
+    }
+    ssize_t off = 0;
+    while (off < got) {
+      const ssize_t put = ::write(out, buf.data() + off, static_cast<std::size_t>(got - off));
+      if (put < 0) {
+        if (errno == EINTR) continue;
+        fail(dest_ == "-" ? "writing standard output: " : "writing: ", errno);
+      }
+      off += put;
+    }
+  }
   ::close(fd);
-  if (::rename(temp_.c_str(), target_.c_str()) != 0)
-    throw IoError(kExitCantCreate, target_, std::string("cannot rename into place: ") + strerror(errno));
-  untrack_pending(temp_);  // (a signal in between unlinks a name that no longer exists)
+  if (out != STDOUT_FILENO && ::close(out) != 0) fail("writing: ", errno);
+  untrack_pending(temp_);
+  ::unlink(temp_.c_str());
   committed_ = true;
+}
+
+void AtomicOutput::commit() {
+  prepare();
+  publish();
+}
+
+AtomicOutput* OutputSet::add(const std::string& target, const std::string& option) {
+  if (target.empty()) return nullptr;
+  auto out = std::make_unique<AtomicOutput>(target);
+  for (std::size_t n = 0; n < outputs_.size(); ++n)
+    if (out->same_destination(*outputs_[n]))
+      throw UsageError(option + " " + target + " and " + options_[n] + " " + outputs_[n]->target() +
+                       " are the same file: the second would overwrite the first");
+  outputs_.push_back(std::move(out));
+  options_.push_back(option);
+  return outputs_.back().get();
+}
+
+void OutputSet::commit() {
+  for (auto& o : outputs_) o->prepare();
+  for (auto& o : outputs_)
+    if (!o->written_through()) o->publish();
+  for (auto& o : outputs_)
+    if (o->written_through()) o->publish();
 }
 
 std::vector<std::string> write_image(AtomicOutput& out, const Image& img, const WriteOptions& opt) {
   const std::string ext = out.target() == "-" ? "exr" : extension_of(out.target());
-  const std::string& file = out.temp_path();
-  if (ext == "exr") return write_exr(file, img, opt);
-  if (ext == "hdr" || ext == "pic" || ext == "rgbe") {
-    write_rgbe(file, img);
-    return {};
-  }
-  if (ext == "pfm") {
-    write_pfm(file, img);
-    return {};
-  }
   if (ext == "png" || ext == "jpg" || ext == "jpeg")
     throw UsageError("." + ext + " is a display format: write a preview instead", out.target());
   if (ext.empty())
     throw UsageError("the output name has no extension to choose a format by", out.target());
-  format_plugin().write(file, img, opt);
-  return {};
+  std::vector<std::string> notes;
+  out.write([&](const std::string& file) {
+    if (ext == "exr") notes = write_exr(file, img, opt);
+    else if (ext == "hdr" || ext == "pic" || ext == "rgbe") write_rgbe(file, img);
+    else if (ext == "pfm") write_pfm(file, img);
+    else format_plugin().write(file, img, opt);
+  });
+  return notes;
 }
 
 std::vector<std::string> write_image(const std::string& path, const Image& img,

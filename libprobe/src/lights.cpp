@@ -2,21 +2,26 @@
 
 #include "probe/error.h"
 #include "probe/image_io.h"
+#include "probe/json_text.h"
+#include "probe/limits.h"
+#include "probe/text_file.h"
 #include "probe/version.h"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 namespace probe {
 namespace {
 
 using json = nlohmann::ordered_json;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+// Why 1e20: the sun gives 1.3e5 lx at normal incidence; tools scale a light by ratios, divide it
+// by a pixel's solid angle (1e-8 sr at 16k) and by nits per unit, and write 32-bit floats (at
+// most 3.4e38): values above this bound make Inf pixels and null JSON, never a real light.
+constexpr double kMaxLightValue = 1e20;
 
 double get_number(const json& j, const char* key, const std::string& where, const std::string& path) {
   const auto& v = j.at(key);
@@ -57,6 +62,9 @@ Light parse_light(const json& j, const std::string& where, const std::string& pa
           for (int i = 0; i < 3; ++i) {
             if (!v[i].is_number()) throw DataError(path, where + "." + k + " must be 3 numbers");
             x[i] = v[i].get<double>();
+            if (!std::isfinite(x[i])) throw DataError(path, where + "." + k + " must be 3 finite numbers");
+            if (k == "rgb_irradiance" && !(x[i] >= 0.0 && x[i] <= kMaxLightValue))
+              throw DataError(path, where + ".rgb_irradiance must be 3 numbers within 0…1e20");
           }
           if (k == "direction") {
             l.direction = Vec3(x[0], x[1], x[2]);
@@ -102,6 +110,7 @@ Light parse_light(const json& j, const std::string& where, const std::string& pa
     l.direction = direction_from_deg(l.azimuth_deg, l.elevation_deg);
   }
   if (l.illuminance_lux < 0.0) throw DataError(path, where + ".illuminance_lux is negative");
+  if (l.illuminance_lux > kMaxLightValue) throw DataError(path, where + ".illuminance_lux is above 1e20 lx");
   return l;
 }
 
@@ -159,6 +168,9 @@ void LightsDocument::append_history(const std::string& tool, const std::vector<s
 }
 
 LightsDocument parse_lights(const std::string& text, const std::string& path) {
+  if (text.size() > kMaxTextBytes)
+    throw DataError(path, "a lights document longer than the limit of " + std::to_string(kMaxTextBytes) + " bytes");
+  check_json_depth(text, kMaxJsonDepth, path);
   json j;
   try {
     j = json::parse(text);
@@ -184,15 +196,25 @@ LightsDocument parse_lights(const std::string& text, const std::string& path) {
           else if (pk == "nits_rule") p.nits_rule = x.get<std::string>();
           else if (pk == "width") p.width = x.get<int>();
           else if (pk == "height") p.height = x.get<int>();
-          else if (pk == "nits_per_unit") p.nits_per_unit = get_number(v, "nits_per_unit", "probe", path);
+          else if (pk == "nits_per_unit") {
+            p.nits_per_unit = get_number(v, "nits_per_unit", "probe", path);
+            if (!(p.nits_per_unit > 0.0)) throw DataError(path, "probe.nits_per_unit must be positive");
+          }
           else if (pk == "orientation_deg") p.orientation_deg = get_number(v, "orientation_deg", "probe", path);
         });
       } else if (k == "lights") {
         if (!v.is_array()) throw DataError(path, "lights must be an array");
+        if (v.size() > kMaxLights)
+          throw DataError(path, std::to_string(v.size()) + " lights, more than the limit of " +
+                                    std::to_string(kMaxLights));
         for (std::size_t i = 0; i < v.size(); ++i)
           doc.lights.push_back(parse_light(v[i], "lights[" + std::to_string(i) + "]", path));
       } else if (k == "horizontal_illuminance_lux") {
-        if (v.is_object() && v.contains("sky") && v["sky"].is_number()) doc.sky_horizontal_lux = v["sky"].get<double>();
+        if (v.is_object() && v.contains("sky") && v["sky"].is_number()) {
+          doc.sky_horizontal_lux = v["sky"].get<double>();
+          if (!(*doc.sky_horizontal_lux >= 0.0 && std::isfinite(*doc.sky_horizontal_lux)))
+            throw DataError(path, "horizontal_illuminance_lux.sky must be a finite number >= 0");
+        }
       } else if (k == "history") {
         if (!v.is_array()) throw DataError(path, "history must be an array");
         doc.history = v;
@@ -228,39 +250,34 @@ std::string dump_lights(const LightsDocument& doc) {
   }
   j["history"] = doc.history;
   for (auto it = doc.extra.begin(); it != doc.extra.end(); ++it) j[it.key()] = it.value();
-  return j.dump(2) + "\n";
+  return json_text(j, 2) + "\n";
 }
 
 LightsDocument read_lights(const std::string& path) {
-  std::string text;
-  if (path == "-") {
-    std::ostringstream s;
-    s << std::cin.rdbuf();
-    text = s.str();
-  } else {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw IoError(kExitNoInput, path, std::strerror(errno));
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw IoError(kExitIo, path, "read error");
-    text = s.str();
-  }
+  const std::string text = read_text_file(path, kMaxTextBytes);
   if (text.empty()) throw DataError(path, "empty file");
   return parse_lights(text, path);
 }
 
-void write_lights(const std::string& path, const LightsDocument& doc) {
+void write_lights(AtomicOutput& out, const LightsDocument& doc) {
   const std::string text = dump_lights(doc);
+  out.write([&](const std::string& file) {
+    FILE* f = std::fopen(file.c_str(), "wb");
+    if (!f) throw IoError(kExitCantCreate, file, std::strerror(errno));
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !ok) throw IoError(kExitIo, file, "write failed");
+  });
+}
+
+void write_lights(const std::string& path, const LightsDocument& doc) {
   if (path == "-") {
+    const std::string text = dump_lights(doc);
     std::cout << text << std::flush;
     if (!std::cout) throw IoError(kExitIo, "-", "cannot write standard output");
     return;
   }
   AtomicOutput out(path);
-  FILE* f = std::fopen(out.temp_path().c_str(), "wb");
-  if (!f) throw IoError(kExitCantCreate, path, std::strerror(errno));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw IoError(kExitIo, path, "write failed");
+  write_lights(out, doc);
   out.commit();
 }
 

@@ -2,6 +2,7 @@
 
 #include "probe/colorspace.h"
 #include "probe/error.h"
+#include "probe/format.h"
 
 #include <cmath>
 #include <vector>
@@ -37,6 +38,11 @@ NitsChoice choose_nits(const ImageMeta& meta, std::optional<double> option_nits,
     c.nits_per_unit = kRadianceEfficacy / *meta.radiance_exposure;
     c.rule = "radiance-exposure";
   }
+  // Why: a tiny EXPOSURE (1e-320) or a near-black sky under --calibrate-lux makes an infinite
+  // scale, which would turn every luminance into Inf and every report number into null.
+  if (!(std::isfinite(c.nits_per_unit) && c.nits_per_unit > 0.0))
+    throw DataError("", "the " + c.rule + " rule gives " + format_sig(c.nits_per_unit, 6) +
+                            " cd/m² per unit, not a positive finite number");
   return c;
 }
 

@@ -2,6 +2,7 @@
 #include "probe/render.h"
 
 #include "probe/error.h"
+#include "probe/limits.h"
 #include "probe/lights.h"
 
 #include <algorithm>
@@ -241,6 +242,8 @@ void check_settings(const RenderSettings& s) {
     if (!ok) throw UsageError(what);
   };
   need(s.width > 0 && s.height > 0 && s.width <= 65536 && s.height <= 65536, "--width and --height must be 1 to 65536");
+  const std::string too_big = pixel_limit_problem(s.width, s.height);
+  need(too_big.empty(), "--width and --height: " + too_big);
   need(s.spp > 0, "--spp must be positive");
   need(s.max_depth >= 1, "--max-depth must be at least 1");
   need(s.fov_deg > 0 && s.fov_deg < 180, "--fov-deg must be in (0, 180)");

@@ -2,12 +2,11 @@
 #include "probe/render_brdf.h"
 
 #include "probe/error.h"
+#include "probe/limits.h"
+#include "probe/text_file.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <sstream>
 
 namespace probe {
@@ -226,11 +225,7 @@ BrdfTable parse_brdf_table(const std::string& text, const std::string& path) {
 }
 
 BrdfTable read_brdf_table(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw IoError(kExitNoInput, path, std::strerror(errno));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_brdf_table(ss.str(), path);
+  return parse_brdf_table(read_text_file(path, kMaxTextBytes), path);
 }
 
 std::string dump_brdf_table(const BrdfTable& t, const std::string& comment) {

@@ -728,7 +728,8 @@ void renormalise(Image* out, const PixelGrid& grid, const Rgb& target, int worke
 
 Mat3 rotation_about(const Vec3& axis, double deg) {
   // Why: Rodrigues' formula, right-handed about the unit axis, as a matrix on column vectors.
-  const double a = deg * kPi / 180.0, c = std::cos(a), s = std::sin(a), t = 1.0 - c;
+  // fmod first (exact): deg · π overflows to Inf beyond 5.7e307°, and cos(Inf) is NaN.
+  const double a = std::fmod(deg, 360.0) * kPi / 180.0, c = std::cos(a), s = std::sin(a), t = 1.0 - c;
   const double x = axis.x, y = axis.y, z = axis.z;
   return Mat3(t * x * x + c, t * x * y - s * z, t * x * z + s * y,
               t * x * y + s * z, t * y * y + c, t * y * z - s * x,

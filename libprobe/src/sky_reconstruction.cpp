@@ -37,6 +37,9 @@ SkyPointCalibration calibrate(const Image& img, const Layout& layout, const std:
   SkyPointCalibration cal;
   if (o.sky_pixel) {
     const auto [x, y] = two_numbers(*o.sky_pixel, "--sky-pixel");
+    if (!(x >= 0.0 && x < layout.width() && y >= 0.0 && y < layout.height()))
+      throw UsageError("--sky-pixel " + *o.sky_pixel + ": outside the " + std::to_string(layout.width()) + "x" +
+                       std::to_string(layout.height()) + " probe");
     cal = calibrate_at_pixel(img, layout, weights, k, model, static_cast<int>(x), static_cast<int>(y));
     *how = "--sky-pixel";
   } else if (o.sky_point != "auto") {

@@ -5,6 +5,7 @@
 #include "probe/codec.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,7 +61,10 @@ Image read_image(const std::string& path, const ReadOptions& opt, PixelCensus* c
 
 // A file written under a temporary name in the target's directory (keeping its extension, so
 // writers choose by it) and renamed over the target on commit(); removed if never committed.
-// "-" writes to a temporary file copied to standard output on commit.
+// A symbolic link is followed: its final target is what gets replaced, and the link stays.
+// "-", and a target that exists but is not a regular file (a device, a FIFO), are written
+// through instead: the temporary (in $TMPDIR) is copied into it on commit, so that /dev/null
+// stays a device and /dev/full reports its error (74).
 class AtomicOutput {
  public:
   explicit AtomicOutput(std::string target);  // creates the temporary now: fails early (73)
@@ -69,12 +73,40 @@ class AtomicOutput {
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   const std::string& temp_path() const { return temp_; }
   const std::string& target() const { return target_; }
-  void commit();  // fsync, chmod to 0666 & ~umask, rename (or copy to stdout)
+  // Runs write(temp_path()); errors naming the temporary are rethrown naming the target.
+  void write(const std::function<void(const std::string& temp)>& write);
+  void commit();   // prepare(), then publish()
+  void prepare();  // fsync and chmod to 0666 & ~umask: what can fail before the target changes
+  void publish();  // rename over the target (or copy into the stream)
+  bool written_through() const { return stream_; }
+  // True when both would replace or write the same file (the same path once links and the
+  // directory are resolved, or the same existing file by device and inode).
+  bool same_destination(const AtomicOutput& other) const;
 
  private:
-  std::string target_;
+  std::string target_;  // as named
+  std::string dest_;    // what is replaced: the target with symbolic links followed
+  std::string key_;     // dest_ with its directory made canonical, for same_destination
   std::string temp_;
+  bool stream_ = false;
+  bool prepared_ = false;
   bool committed_ = false;
+};
+
+// The outputs of one run, committed all or none (DESIGN §6): each is created when added, so an
+// unwritable target fails before the work (73); two outputs that are the same file are refused
+// (64); commit() first flushes every temporary to disk, then renames them in the order added,
+// the written-through ones (standard output, devices) last. Destroyed uncommitted, it removes
+// every temporary and no target changes.
+class OutputSet {
+ public:
+  // The output for `option` (named in errors, e.g. "--lights-out"); nullptr when target is empty.
+  AtomicOutput* add(const std::string& target, const std::string& option);
+  void commit();
+
+ private:
+  std::vector<std::unique_ptr<AtomicOutput>> outputs_;
+  std::vector<std::string> options_;
 };
 
 // Removes the temporaries of every AtomicOutput not yet committed or destroyed, and the copy

@@ -14,6 +14,8 @@
 
 namespace probe {
 
+class AtomicOutput;
+
 inline constexpr const char* kLightsFormat = "probe-lights/1";
 
 // Direction (world frame, DESIGN §3) of map azimuth φ and elevation e, both in degrees.
@@ -65,13 +67,18 @@ struct LightsDocument {
 };
 
 // Parses a lights document; `path` names it in errors (DataError: not JSON, wrong format, a
-// field of the wrong type, a direction that is not unit or disagrees with its angles).
+// field of the wrong type, a direction that is not unit or disagrees with its angles, a number
+// that is not finite or out of its range, more than the limits of probe/limits.h).
 LightsDocument parse_lights(const std::string& text, const std::string& path);
 // Serialises it (pretty-printed, keys in the documented order, then unknown keys).
 std::string dump_lights(const LightsDocument& doc);
 
 // Files ("-" = stdin / stdout). Writing is atomic. IoError 66 / 73 / 74 as the contract says.
+// Reading refuses (DataError) a document beyond the limits of probe/limits.h: kMaxTextBytes,
+// kMaxJsonDepth levels, kMaxLights lights.
 LightsDocument read_lights(const std::string& path);
 void write_lights(const std::string& path, const LightsDocument& doc);
+// Into an output made earlier (probe/image_io.h), without committing it.
+void write_lights(AtomicOutput& out, const LightsDocument& doc);
 
 }  // namespace probe
