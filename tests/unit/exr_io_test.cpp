@@ -8,6 +8,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfMultiPartOutputFile.h>
+#include <ImfOutputFile.h>
 #include <ImfOutputPart.h>
 #include <ImfPartType.h>
 #include <ImfTiledOutputFile.h>
@@ -177,6 +178,31 @@ TEST(ExrIo, RealCubeStripReadsWithEnvmapAttribute) {
   EXPECT_EQ(src->height(), 1536);
   ASSERT_TRUE(src->meta().layout);
   EXPECT_EQ(*src->meta().layout, "cube");
+}
+
+// Regression: a file with a subsampled channel gave OpenEXR's own exception text (exit 70).
+TEST(ExrIo, SubsampledChannelIsDataErrorNamingIt) {
+  const std::string f = probe::testing::test_dir() + "/s.exr";
+  const int w = 8, h = 4;
+  Imf::Header hd(w, h);
+  hd.channels().insert("R", Imf::Channel(Imf::FLOAT));
+  hd.channels().insert("G", Imf::Channel(Imf::FLOAT));
+  hd.channels().insert("B", Imf::Channel(Imf::FLOAT, 2, 2));
+  {
+    Imf::OutputFile out(f.c_str(), hd);
+    std::vector<float> full(static_cast<std::size_t>(w) * h, 1.0f), half(static_cast<std::size_t>(w / 2) * (h / 2), 1.0f);
+    Imf::FrameBuffer fb;
+    for (const char* c : {"R", "G"}) fb.insert(c, Imf::Slice::Make(Imf::FLOAT, full.data(), Imath::V2i(0, 0), w, h));
+    fb.insert("B", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(half.data()), sizeof(float), sizeof(float) * (w / 2), 2, 2));
+    out.setFrameBuffer(fb);
+    out.writePixels(h);
+  }
+  try {
+    read_all(*open_exr(f));
+    FAIL() << "a subsampled channel was read";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("channel B is subsampled (x 2, y 2)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -9,7 +9,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <thread>
+
+#include <sys/stat.h>
 
 namespace probe {
 namespace {
@@ -130,6 +134,87 @@ TEST(ImageIo, ExtensionAndSameFile) {
   std::ofstream(dir + "/f").put('x');
   EXPECT_TRUE(same_file(dir + "/f", dir + "/../" + fs::path(dir).filename().string() + "/f"));
   EXPECT_FALSE(same_file(dir + "/f", dir + "/g"));
+}
+
+// Regression: a symlinked output lost its link (the link itself was replaced by a file).
+TEST(ImageIo, AtomicOutputFollowsSymlinks) {
+  const std::string dir = probe::testing::test_dir();
+  std::ofstream(dir + "/real.exr").put('x');
+  fs::create_symlink("real.exr", dir + "/link.exr");
+  fs::create_symlink("new.exr", dir + "/dangling.exr");
+  write_image(dir + "/link.exr", grey(4, 2, 2.0f), WriteOptions{});
+  write_image(dir + "/dangling.exr", grey(4, 2, 3.0f), WriteOptions{});
+  EXPECT_TRUE(fs::is_symlink(dir + "/link.exr"));
+  EXPECT_TRUE(fs::is_symlink(dir + "/dangling.exr"));
+  EXPECT_EQ(read_image(dir + "/real.exr", ReadOptions{}).at(0, 0, 0), 2.0f);
+  EXPECT_EQ(read_image(dir + "/new.exr", ReadOptions{}).at(0, 0, 0), 3.0f);
+  EXPECT_EQ(entries(dir), 4);
+}
+
+// Regression: a FIFO (like a device node) was replaced by a regular file.
+TEST(ImageIo, AtomicOutputWritesThroughWhatIsNotARegularFile) {
+  const std::string dir = probe::testing::test_dir();
+  const std::string fifo = dir + "/pipe.exr";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] {
+    std::ifstream in(fifo, std::ios::binary);
+    got.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  });
+  {
+    AtomicOutput out(fifo);
+    EXPECT_TRUE(out.written_through());
+    out.write([](const std::string& temp) { std::ofstream(temp) << "through"; });
+    out.commit();
+  }
+  reader.join();
+  EXPECT_EQ(got, "through");
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+  EXPECT_EQ(entries(dir), 1);
+}
+
+TEST(ImageIo, OutputSetRefusesOneFileTwiceAndCommitsAllOrNone) {
+  const std::string dir = probe::testing::test_dir();
+  {
+    OutputSet set;
+    set.add(dir + "/a.json", "-o");
+    EXPECT_THROW(set.add(dir + "/../" + fs::path(dir).filename().string() + "/a.json", "--lights-out"), UsageError);
+  }
+  std::ofstream(dir + "/b.json").put('x');
+  fs::create_symlink("b.json", dir + "/alias.json");
+  {
+    OutputSet set;
+    set.add(dir + "/b.json", "-o");
+    EXPECT_THROW(set.add(dir + "/alias.json", "--png"), UsageError);
+  }
+  EXPECT_EQ(entries(dir), 2);  // b.json and its link: no temporaries
+  {
+    OutputSet set;
+    AtomicOutput* a = set.add(dir + "/a.txt", "-o");
+    EXPECT_EQ(set.add("", "--none"), nullptr);
+    a->write([](const std::string& t) { std::ofstream(t) << "a"; });
+    EXPECT_THROW(set.add(dir + "/nodir/c.txt", "--truth"), IoError);
+  }  // a later output could not be created: the first is never committed
+  EXPECT_FALSE(fs::exists(dir + "/a.txt"));
+  EXPECT_EQ(entries(dir), 2);
+  OutputSet set;
+  set.add(dir + "/a.txt", "-o")->write([](const std::string& t) { std::ofstream(t) << "a"; });
+  set.add(dir + "/c.txt", "--truth")->write([](const std::string& t) { std::ofstream(t) << "c"; });
+  set.commit();
+  EXPECT_TRUE(fs::exists(dir + "/a.txt") && fs::exists(dir + "/c.txt"));
+  EXPECT_EQ(entries(dir), 4);
+}
+
+// Regression: errors named the hidden temporary ("./.o.xyz.98XD1r.xyz") instead of the target.
+TEST(ImageIo, WriteErrorsNameTheTarget) {
+  const std::string dir = probe::testing::test_dir();
+  AtomicOutput out(dir + "/o.xyz");
+  try {
+    out.write([](const std::string& temp) { throw DataError(temp, "cannot write this"); });
+    FAIL();
+  } catch (const DataError& e) {
+    EXPECT_EQ(std::string(e.what()), "\"" + dir + "/o.xyz\": cannot write this");
+  }
 }
 
 }  // namespace

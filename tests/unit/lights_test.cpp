@@ -1,6 +1,7 @@
 #include "probe/lights.h"
 
 #include "probe/error.h"
+#include "probe/limits.h"
 #include "test_dir.h"
 
 #include <gtest/gtest.h>
@@ -101,6 +102,55 @@ TEST(Lights, FilesAreWrittenAtomicallyAndRead) {
   } catch (const IoError& e) {
     EXPECT_EQ(e.exit_code(), kExitCantCreate);
   }
+}
+
+// Regression: 70,000 levels of nesting overflowed the stack in the recursive copy of a value.
+TEST(Lights, DeepNestingIsRefusedAtAnyLevel) {
+  const std::string deep = std::string(70000, '[') + std::string(70000, ']');
+  for (const std::string& text :
+       {deep, R"({"format": "probe-lights/1", "lights": [{"elevation_deg": 30, "x": )" + deep + "}]}",
+        R"({"format": "probe-lights/1", "probe": {"x": )" + deep + "}}"}) {
+    try {
+      parse_lights(text, "d.json");
+      FAIL() << "accepted";
+    } catch (const DataError& e) {
+      EXPECT_NE(std::string(e.what()).find("nested deeper than the limit of 64 levels"), std::string::npos);
+    }
+  }
+  // 64 levels are fine (kMaxJsonDepth), brackets inside strings are not nesting.
+  const std::string ok = R"({"format": "probe-lights/1", "lights": [], "x": )" + std::string(62, '[') +
+                         "\"[[[[[[[[\"" + std::string(62, ']') + "}";
+  EXPECT_NO_THROW(parse_lights(ok, "ok.json"));
+}
+
+TEST(Lights, TooManyLightsAreRefused) {
+  std::string text = R"({"format": "probe-lights/1", "lights": [)";
+  for (std::size_t n = 0; n <= kMaxLights; ++n) text += std::string(n ? "," : "") + R"({"elevation_deg": 30})";
+  text += "]}";
+  EXPECT_THROW(parse_lights(text, "many.json"), DataError);
+}
+
+// Regression: 1e308 and negative irradiances became Inf and negative pixels downstream.
+TEST(Lights, ImpossibleValuesAreRefused) {
+  for (const char* light : {R"("rgb_irradiance": [1e308, 1, 1])", R"("rgb_irradiance": [-1, 1, 1])",
+                            R"("illuminance_lux": 1e21)", R"("illuminance_lux": -1)"}) {
+    const std::string text =
+        std::string(R"({"format": "probe-lights/1", "lights": [{"elevation_deg": 30, )") + light + "}]}";
+    EXPECT_THROW(parse_lights(text, "x.json"), DataError) << light;
+  }
+  EXPECT_THROW(parse_lights(R"({"format": "probe-lights/1", "probe": {"nits_per_unit": 0}, "lights": []})", "x"),
+               DataError);
+  EXPECT_NO_THROW(parse_lights(
+      R"({"format": "probe-lights/1", "lights": [{"elevation_deg": 30, "rgb_irradiance": [1e20, 0, 0]}]})", "x"));
+}
+
+// Regression: a file name with invalid UTF-8 made dump throw (exit 70).
+TEST(Lights, InvalidUtf8IsReplacedWhenWritten) {
+  LightsDocument doc;
+  doc.probe.file = "bad\xff.exr";
+  const std::string text = dump_lights(doc);
+  EXPECT_NE(text.find("bad\xef\xbf\xbd.exr"), std::string::npos);
+  EXPECT_EQ(parse_lights(text, "x").probe.file, "bad\xef\xbf\xbd.exr");
 }
 
 }  // namespace
