@@ -328,12 +328,14 @@ AtomicOutput::AtomicOutput(std::string target) : target_(std::move(target)) {
     dir = temp_directory();
     ext = ".exr";
   } else {
-    dest_ = follow_links(target_);
     struct stat st {};
-    if (::stat(dest_.c_str(), &st) == 0) {
+    if (::stat(target_.c_str(), &st) == 0) {
       if (S_ISDIR(st.st_mode)) throw IoError(kExitCantCreate, target_, "cannot create output: it is a directory");
       stream_ = !S_ISREG(st.st_mode);
     }
+    // Why not follow a written-through target's links: /dev/stdout leads to /proc/self/fd/1,
+    // whose link text ("pipe:[123]") names no file; open(2) follows it all the same.
+    dest_ = stream_ ? target_ : follow_links(target_);
     char* real_dir = ::realpath(directory_of(dest_).c_str(), nullptr);
     key_ = real_dir ? std::string(real_dir) + "/" + base_of(dest_) : dest_;
     std::free(real_dir);

@@ -43,6 +43,10 @@ cli_test(hostile.output-symlink RC 0 SETUP "${H_SKY} && echo old > ok.real.json 
 cli_test(hostile.output-dangling-symlink RC 0 SETUP "${H_SKY} && ln -s ok.new.json ok.link.json"
   CMD "probe-sun-extract -q in.exr --lights-out ok.link.json > /dev/null"
   CHECK "test -L ok.link.json && grep -q probe-lights/1 ok.new.json && ${NO_LEFTOVERS}")
+# A link to /proc/self/fd/1 (as /dev/stdout is) writes into the pipe; the link stays.
+cli_test(hostile.output-link-to-stdout RC 0 SETUP "${H_SKY} && ln -s /proc/self/fd/1 ok.stdout"
+  CMD "probe-sun-extract -q in.exr --lights-out ok.stdout | grep -c probe-lights/1" STDOUT "^1\n$"
+  CHECK "test -L ok.stdout && ${NO_LEFTOVERS}")
 cli_test(hostile.two-outputs-one-file RC 64 SETUP "${H_SKY}" CMD "probe-sun-extract in.exr -o ok.exr --lights-out ok.exr"
   STDERR "--lights-out ok.exr and -o ok.exr are the same file" CHECK "${H_NO_OK}")
 cli_test(hostile.two-outputs-one-file-by-link RC 64 SETUP "${H_CUT} && touch ok.l.json && ln -s ok.l.json ok.alias.json"

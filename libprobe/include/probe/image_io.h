@@ -97,7 +97,8 @@ class AtomicOutput {
 // unwritable target fails before the work (73); two outputs that are the same file are refused
 // (64); commit() first flushes every temporary to disk, then renames them in the order added,
 // the written-through ones (standard output, devices) last. Destroyed uncommitted, it removes
-// every temporary and no target changes.
+// every temporary and no target changes. (A rename that fails after another succeeded cannot be
+// undone; each renames within a directory where its temporary was just made.)
 class OutputSet {
  public:
   // The output for `option` (named in errors, e.g. "--lights-out"); nullptr when target is empty.
