@@ -177,21 +177,21 @@ void refuse_non_finite(CLI::App& app) {
   }
 }
 
-// Flushes standard output; false (errno set) when a write to it failed.
+// Flushes standard output; false when a write to it failed, now or earlier (errno then says why,
+// or is 0 when the failure was at an earlier flush).
 bool flush_stdout() {
   errno = 0;
   std::cout.flush();
-  const bool ok = std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout);
-  if (!ok && errno == 0) errno = EIO;
-  return ok;
+  return std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout);
 }
 
 // The exit status once standard output is flushed: 74 if it failed (a check that failed, 1, is
 // reported as the output lost too; an earlier error keeps its own status).
 int finish(int status) {
   if (flush_stdout()) return status;
-  const int err = errno;
-  std::cerr << g_name << ": error: \"-\": cannot write standard output: " << std::strerror(err) << "\n";
+  const int err = errno;  // 0 when an earlier flush (std::endl) failed and the cause is gone
+  std::cerr << g_name << ": error: \"-\": cannot write standard output"
+            << (err != 0 ? std::string(": ") + std::strerror(err) : std::string()) << "\n";
   return status == kExitOk || status == kExitCheckFailed ? kExitIo : status;
 }
 

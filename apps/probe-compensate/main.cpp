@@ -7,8 +7,8 @@
 #include "probe/compensate.h"
 #include "probe/daylight.h"
 #include "probe/error.h"
-#include "probe/json_text.h"
 #include "probe/exr_io.h"
+#include "probe/json_text.h"
 #include "probe/lights.h"
 #include "probe/photometry.h"
 

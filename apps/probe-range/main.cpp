@@ -3,8 +3,8 @@
 #include "tool.h"
 
 #include "probe/error.h"
-#include "probe/json_text.h"
 #include "probe/extract.h"
+#include "probe/json_text.h"
 #include "probe/photometry.h"
 #include "probe/range.h"
 

@@ -6,8 +6,8 @@
 
 #include "probe/capture_context.h"
 #include "probe/error.h"
-#include "probe/json_text.h"
 #include "probe/exr_io.h"
+#include "probe/json_text.h"
 #include "probe/lights.h"
 #include "probe/photometry.h"
 #include "probe/sky_reconstruction.h"

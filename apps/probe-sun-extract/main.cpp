@@ -4,9 +4,9 @@
 #include "tool.h"
 
 #include "probe/error.h"
-#include "probe/json_text.h"
 #include "probe/exr_io.h"
 #include "probe/extract.h"
+#include "probe/json_text.h"
 #include "probe/lights.h"
 #include "probe/photometry.h"
 #include "probe/range.h"

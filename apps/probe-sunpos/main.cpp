@@ -5,8 +5,8 @@
 
 #include "probe/atmosphere.h"
 #include "probe/error.h"
-#include "probe/json_text.h"
 #include "probe/instant.h"
+#include "probe/json_text.h"
 #include "probe/place.h"
 #include "probe/solar_position.h"
 #include "probe/text_file.h"
