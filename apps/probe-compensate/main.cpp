@@ -226,7 +226,7 @@ int run_compensate(Options& o) {
       WriteOptions wo;
       // Why not half: the disk of a real sun is ~10⁹ cd/m², beyond half's 65504 at any usual K.
       wo.half = img.meta.pixel_type == "half" && !baked;
-      wo.compression = img.meta.format == "openexr" && !img.meta.compression.empty() ? img.meta.compression : "zip";
+      wo.compression = exr_rewrite_compression(img.meta);  // a lossy input's would round the map again
       for (const auto& n : write_image(*image_out, img, wo)) cli::note("\"" + o.output + "\": " + n);
     }
   }

@@ -289,6 +289,7 @@ int run_reconstruct(Options& o) {
     if (!patched) {
       WriteOptions wo;
       wo.half = img.meta.pixel_type == "half";
+      wo.compression = exr_rewrite_compression(img.meta);  // a lossy input's would round the map again
       for (const auto& n : write_image(*image_out, img, wo)) cli::note("\"" + o.output + "\": " + n);
     }
   }
