@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <cstring>
 #include <iterator>
-#include <regex>
 
 namespace probe {
 namespace {
@@ -147,6 +146,47 @@ std::vector<std::string> join_hemispheres(const std::vector<std::string>& tokens
   return out;
 }
 
+// Why hand-written, not std::regex: libstdc++'s regex matcher recurses once per character, so
+// a long token (a 100 000-digit --place) overflowed the stack.
+bool is_ascii_letter(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+
+// Reads up to two digits at t[i] (at least `at_least`); false when there are fewer.
+bool zone_digits(const std::string& t, std::size_t& i, int at_least) {
+  const std::size_t start = i;
+  while (i < t.size() && i - start < 2 && is_digit(t[i])) ++i;
+  return i - start >= static_cast<std::size_t>(at_least);
+}
+
+// A UTM zone and hemisphere, "36N", "36north", or a UPS hemisphere alone, "N", "south".
+bool is_utm_zone(const std::string& t) {
+  std::size_t i = 0;
+  zone_digits(t, i, 0);
+  const std::string h = t.substr(i);
+  return h == "N" || h == "S" || h == "n" || h == "s" || h == "north" || h == "south" || h == "North" ||
+         h == "South";
+}
+
+// Two letters, then an even number of digits (at least min_digits); from t[i] to the end.
+bool is_square_and_digits(const std::string& t, std::size_t i, std::size_t min_digits) {
+  if (t.size() < i + 2 || !is_ascii_letter(t[i]) || !is_ascii_letter(t[i + 1])) return false;
+  const std::size_t digits = t.size() - i - 2;
+  return digits % 2 == 0 && digits >= min_digits && std::all_of(t.begin() + i + 2, t.end(), is_digit);
+}
+
+// MGRS: zone, latitude band (C…X without I and O), 100 km square, an even number of digits;
+// UPS squares (bands A, B, Y, Z) need their digits, or three-letter names such as "Ada" would
+// read as grid squares.
+bool is_mgrs(const std::string& t) {
+  std::size_t i = 0;
+  if (zone_digits(t, i, 1)) {
+    if (i >= t.size()) return false;
+    const char band = static_cast<char>(std::toupper(static_cast<unsigned char>(t[i])));
+    return band >= 'C' && band <= 'X' && band != 'I' && band != 'O' && is_square_and_digits(t, i + 1, 0);
+  }
+  const char band = static_cast<char>(std::toupper(static_cast<unsigned char>(t[0])));
+  return (band == 'A' || band == 'B' || band == 'Y' || band == 'Z') && is_square_and_digits(t, 1, 2);
+}
+
 Place coordinates_place(const std::string& text, double lat, double lon) {
   if (!std::isfinite(lat) || !std::isfinite(lon) || std::fabs(lat) > 90.0)
     throw UsageError("coordinates \"" + text + "\": latitude must be in [-90, 90] and both finite");
@@ -253,9 +293,8 @@ std::optional<Place> parse_coordinates(const std::string& input) {
   for (std::string& t : tokens) t = dms_letters(t);
   if (tokens.size() == 3) {
     // UTM/UPS: "36N 500000 4000000" or "500000 4000000 36N"; UPS zones are a bare n or s.
-    static const std::regex zone("^([0-9]{1,2})?([NSns]|north|south|North|South)$");
-    const bool zone_first = std::regex_match(tokens[0], zone) && looks_numeric(tokens[1]) && looks_numeric(tokens[2]);
-    const bool zone_last = std::regex_match(tokens[2], zone) && looks_numeric(tokens[0]) && looks_numeric(tokens[1]);
+    const bool zone_first = is_utm_zone(tokens[0]) && looks_numeric(tokens[1]) && looks_numeric(tokens[2]);
+    const bool zone_last = is_utm_zone(tokens[2]) && looks_numeric(tokens[0]) && looks_numeric(tokens[1]);
     if (zone_first || zone_last) return geocoords(text, tokens[0] + " " + tokens[1] + " " + tokens[2]);
   }
   if (tokens.size() > 2) {
@@ -265,12 +304,7 @@ std::optional<Place> parse_coordinates(const std::string& input) {
   const auto numeric = static_cast<std::size_t>(std::count_if(tokens.begin(), tokens.end(), looks_numeric));
 
   if (tokens.size() == 1) {
-    // MGRS: zone, band, 100 km square, then an even number of digits; UPS squares (bands A, B,
-    // Y, Z) need their digits, or three-letter names such as "Ada" would read as grid squares.
-    static const std::regex utm_mgrs("^[0-9]{1,2}[C-HJ-NP-Xc-hj-np-x][A-Za-z]{2}([0-9][0-9])*$");
-    static const std::regex ups_mgrs("^[ABYZabyz][A-Za-z]{2}([0-9][0-9])+$");
-    if (std::regex_match(tokens[0], utm_mgrs) || std::regex_match(tokens[0], ups_mgrs))
-      return geocoords(text, tokens[0]);
+    if (is_mgrs(tokens[0])) return geocoords(text, tokens[0]);
     if (numeric == 1)
       throw UsageError("coordinates \"" + text + "\": give a latitude and a longitude (or UTM, MGRS)");
     return std::nullopt;

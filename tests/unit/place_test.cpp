@@ -103,6 +103,20 @@ TEST(Coordinates, MgrsAndUps) {
   EXPECT_NEAR(coords("s 2000000 2000000").latitude_deg, -90.0, 1e-9);
 }
 
+TEST(Coordinates, LongTokensDoNotOverflowTheStack) {
+  // Regression: a 200 000-character MGRS-like --place overflowed the stack in std::regex.
+  const std::string digits(200000, '1');
+  usage_error([&] { parse_coordinates("36UVE" + digits); });   // too precise for MGRS
+  usage_error([&] { parse_coordinates("ZAB" + digits); });     // UPS band
+  usage_error([&] { parse_coordinates("36UVE" + digits + "x"); });  // not MGRS, starts as a number
+  usage_error([&] { parse_coordinates(digits + "N 500000 4000000"); });
+  // The same matches as before, at ordinary lengths.
+  EXPECT_NEAR(coords("38smb4484").latitude_deg, coords("38SMB4484").latitude_deg, 1e-12);
+  EXPECT_NEAR(coords("36north 500000 4000000").latitude_deg, coords("36N 500000 4000000").latitude_deg, 1e-12);
+  usage_error([] { parse_coordinates("38IMB4484"); });  // no band I: not MGRS, but a number
+  EXPECT_FALSE(parse_coordinates("Zab").has_value());        // a UPS square needs digits
+}
+
 TEST(Coordinates, NamesAreNotCoordinates) {
   for (const char* s : {"Moscow", "Bryansk, Russia", "Брянск", "Ada", "Route 66", "New York", "Rio de Janeiro",
                         "Nice", "Springfield, US, IL", "", "   "})
