@@ -709,23 +709,34 @@ class RgbeSource final : public RowSource {
     return true;
   }
 
-  void convert_stored_rows(int n, const Strip& out) const {
-    const std::size_t row_bytes = 4 * std::size_t(width_);
-    for (int i = 0; i < n; ++i)
-      out.convert(i, whole_.data() + std::size_t(height_ - 1 - (next_row_ + i)) * row_bytes);
+  void convert_stored_rows(int n, const Strip& out) {
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = std::size_t(height_ - 1 - (next_row_ + i));  // file scanline
+      const ScanOutcome o = decode_scanline(stored_.data() + offsets_[k], offsets_[k + 1] - offsets_[k],
+                                            width_, planes_.data());
+      if (o.status != ScanStatus::kOk)
+        throw Error(kExitInternal, path_, "a stored scanline no longer decodes");
+      out.convert(i, planes_.data());
+    }
   }
 
-  // +Y pictures store the bottom row first; keep every scanline's bytes to deliver top-down.
+  // +Y pictures store the bottom row first: every scanline is decoded now (so a corrupt file
+  // fails at open) and kept as stored, to be decoded again top-down by read_rows.
+  // Why as stored: memory stays within the file's size. Decoded (4 bytes a pixel), a 40-byte
+  // header claiming 2^31 pixels made the reader allocate 8 GiB before reading any data.
   void decode_whole_picture() {
-    const std::size_t w = width_;
-    whole_.resize(4 * w * height_ + kSlack);
+    offsets_.reserve(std::size_t(height_) + 1);
     bool rle = false;
     for (int k = 0; k < height_; ++k) {
       const int y = height_ - 1 - k;
-      const ScanOutcome o = peek_scanline(y, whole_.data() + std::size_t(k) * 4 * w);
+      const ScanOutcome o = peek_scanline(y, planes_.data());
+      offsets_.push_back(stored_.size());
+      stored_.insert(stored_.end(), in_.data(), in_.data() + o.used);
       in_.consume(o.used);
       if (k == 0) rle = o.rle;
     }
+    offsets_.push_back(stored_.size());
+    stored_.resize(stored_.size() + kSlack);  // the decoders may read this far past the end
     meta_.compression = rle ? "rle" : "flat";
   }
 
@@ -741,7 +752,8 @@ class RgbeSource final : public RowSource {
   bool bottom_up_ = false;
   std::vector<std::uint8_t> planes_;  // one scanline, R G B E planes
   std::vector<std::uint8_t> strip_;   // decode_rows_pipelined: the strip's scanlines
-  std::vector<std::uint8_t> whole_;   // +Y only: every scanline in file order
+  std::vector<std::uint8_t> stored_;  // +Y only: every scanline as stored, in file order
+  std::vector<std::size_t> offsets_;  // +Y only: where file scanline k starts in stored_ (and ends)
   std::exception_ptr failure_;        // the error that ended decoding, rethrown after
 };
 

@@ -6,6 +6,7 @@
 #include "test_dir.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -320,6 +321,44 @@ TEST_F(Rgbe, DeliversBottomUpPicturesTopDown) {
     EXPECT_EQ(r[0], (expect[y][0] + 0.5f) / 128.0f) << "row " << y;
     EXPECT_EQ(r[1], (expect[y][1] + 0.5f) / 128.0f) << "row " << y;
   }
+}
+
+// Peak resident memory of this process so far, in MiB (each test runs in a process of its own).
+double peak_rss_mib() {
+  struct rusage u {};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // KiB on Linux
+}
+
+TEST_F(Rgbe, BottomUpHeadersDoNotAllocateTheirClaim) {
+  // Regression: a +Y header claiming 2^28 pixels made open_rgbe allocate and clear 1 GiB
+  // before it found the file truncated.
+  Bytes b = header("+Y 16384 +X 16384");
+  append(b, {2, 2, 0x40, 0x00});  // a new-style scanline that ends at once
+  const std::string p = write_bytes("claim.hdr", b);
+  const double before = peak_rss_mib();
+  expect_data_error(p, "truncated");
+  // 256 MiB: a quarter of the claim, far above the reader's own buffers (a few MiB).
+  EXPECT_LT(peak_rss_mib() - before, 256.0);
+}
+
+TEST_F(Rgbe, DeliversWideRunLengthBottomUpPicturesTopDown) {
+  // Kept as stored and decoded again when read: new-style and old-style runs, and a flat row.
+  const int w = 300;
+  Bytes b = header("+Y 3 +X 300");
+  append(b, {2, 2, 1, 44});  // bottom row (y = 2): new style, every pixel (200, 0, 0, 129)
+  for (int c = 0; c < 4; ++c) {
+    const std::uint8_t v = c == 0 ? 200 : c == 3 ? 129 : 0;
+    append(b, {128 + 127, v, 128 + 127, v, 128 + 46, v});
+  }
+  append(b, {150, 0, 0, 129, 1, 1, 1, 43, 1, 1, 1, 1});  // y = 1: old style, 1 + 43 + 256 pixels
+  for (int x = 0; x < w; ++x) append(b, {128, 0, 0, 129});  // top row: flat
+  auto src = open_rgbe(write_bytes("wide.hdr", b));
+  std::vector<float> r(3 * w), g(3 * w), bl(3 * w);
+  src->read_rows(3, r.data(), g.data(), bl.data());
+  const float expect[3] = {128.5f / 128.0f, 150.5f / 128.0f, 200.5f / 128.0f};
+  for (int y = 0; y < 3; ++y)
+    for (int x : {0, 1, 43, 44, 299}) EXPECT_EQ(r[std::size_t(y) * w + x], expect[y]) << x << ", " << y;
 }
 
 TEST_F(Rgbe, RefusesOtherOrientationsByName) {
