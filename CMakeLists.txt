@@ -30,11 +30,36 @@ find_package(Ceres REQUIRED)
 find_program(POD2MAN pod2man REQUIRED)
 find_program(PODCHECKER podchecker)
 
+# Checked builds, each in a build directory of its own (scripts/test.sh, scripts/fuzz.sh); the
+# package build uses neither.
+# PROBE_SANITIZE: everything (library, tools, tests) with AddressSanitizer and
+# UndefinedBehaviorSanitizer; any report stops the process, so the test fails.
+option(PROBE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# PROBE_FUZZ: libprobe instrumented for libFuzzer (clang only) and the harnesses of tests/fuzz,
+# with ASan and UBSan; the tools, man pages and other tests are not built.
+option(PROBE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+if(PROBE_SANITIZE OR PROBE_FUZZ)
+  set(PROBE_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${PROBE_SANITIZERS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PROBE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PROBE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Where installed tools find their data and the OpenImageIO plugin.
 set(PROBE_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/probe-tools")
 set(PROBE_PLUGINDIR "${CMAKE_INSTALL_FULL_LIBDIR}/probe-tools")
 
 add_subdirectory(libprobe)
+if(PROBE_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(apps)
 add_subdirectory(man)
 add_subdirectory(bench)
