@@ -26,6 +26,7 @@
 #include <Imath/half.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <cmath>
@@ -136,6 +137,13 @@ class ExrSource final : public RowSource {
     height_ = dw_.max.y - dw_.min.y + 1;
     if (width_ <= 0 || height_ <= 0)
       throw DataError(path_, "empty EXR data window");
+    // Why: the limits of the RGBE and PFM readers. A 700-byte file whose data window claimed
+    // 2^31 columns made every caller allocate a strip of 24 GiB before any data was read.
+    constexpr int kMaxDimension = 1 << 20;
+    if (width_ > kMaxDimension || height_ > kMaxDimension ||
+        std::int64_t{width_} * height_ > (std::int64_t{1} << 31))
+      throw DataError(path_, "EXR data window of " + std::to_string(width_) + " x " + std::to_string(height_) +
+                                 " pixels is too large (at most 1048576 a side and 2^31 pixels)");
     pick_channels(h);
     read_attributes(h, &meta_);
     meta_.format = "openexr";

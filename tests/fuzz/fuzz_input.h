@@ -53,6 +53,9 @@ constexpr std::int64_t kMaxDecodedPixels = std::int64_t{1} << 22;
 inline void drain(RowSource& src) {
   const std::int64_t w = src.width();
   if (w <= 0 || src.height() <= 0) std::abort();  // a reader must never open an empty image
+  // Why: rows this wide do not fit the budget; the readers' callers refuse them at open
+  // (open_exr before it asks ExrCoreReader, which the EXR harness calls directly).
+  if (w > kMaxDecodedPixels) return;
   const int strip = std::max<int>(
       1, static_cast<int>(std::min<std::int64_t>(src.preferred_strip(), kMaxDecodedPixels / w)));
   std::vector<float> r, g, b;

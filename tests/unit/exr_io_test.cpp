@@ -169,6 +169,34 @@ TEST(ExrIo, TruncatedFileIsDataError) {
   }
 }
 
+// The file at `path` with its data window's max.x (image width - 1, min.x being 0) set to max_x.
+void set_data_window_max_x(const std::string& path, int max_x) {
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string key("dataWindow\0box2i\0", 17);
+  const auto at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos);
+  f.seekp(static_cast<std::streamoff>(at + key.size() + 4 + 8));  // size, then min.x, min.y
+  f.write(reinterpret_cast<const char*>(&max_x), 4);              // little endian, as EXR
+}
+
+TEST(ExrIo, HugeDataWindowIsDataErrorAtOpen) {
+  // Regression: a data window claiming 2^21 columns was opened, and its first strip allocated.
+  const std::string dir = probe::testing::test_dir();
+  write_exr(dir + "/wide.exr", ramp(8, 4), WriteOptions{});
+  set_data_window_max_x(dir + "/wide.exr", (1 << 21) - 1);
+  try {
+    open_exr(dir + "/wide.exr");
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("2097152 x 4 pixels is too large"), std::string::npos) << e.what();
+  }
+  // The largest width allowed still opens (the data is another matter).
+  write_exr(dir + "/edge.exr", ramp(8, 4), WriteOptions{});
+  set_data_window_max_x(dir + "/edge.exr", (1 << 20) - 1);
+  EXPECT_EQ(open_exr(dir + "/edge.exr")->width(), 1 << 20);
+}
+
 TEST(ExrIo, RealCubeStripReadsWithEnvmapAttribute) {
   const std::string p = probe::testing::shared_probe("openexr-images_KernerEnvCube.exr");
   PROBE_SKIP_WITHOUT(p);
