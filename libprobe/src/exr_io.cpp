@@ -137,8 +137,8 @@ class ExrSource final : public RowSource {
     height_ = dw_.max.y - dw_.min.y + 1;
     if (width_ <= 0 || height_ <= 0)
       throw DataError(path_, "empty EXR data window");
-    // Why: the limits of the RGBE and PFM readers. A 700-byte file whose data window claimed
-    // 2^31 columns made every caller allocate a strip of 24 GiB before any data was read.
+    // Why: the limits of the RGBE and PFM readers. A 1 KB file whose data window claimed 117
+    // million columns made every caller allocate 1.4 GB a row before any data was read.
     constexpr int kMaxDimension = 1 << 20;
     if (width_ > kMaxDimension || height_ > kMaxDimension ||
         std::int64_t{width_} * height_ > (std::int64_t{1} << 31))
