@@ -1,8 +1,29 @@
 #!/bin/sh
-# Builds (installing dependencies if needed) and runs every test: unit, CLI and man-page tests.
+# Builds (installing dependencies if needed) and runs every test: unit, CLI and man-page tests;
+# then the unit and CLI tests again built with AddressSanitizer + UndefinedBehaviorSanitizer in
+# ./build-asan, and each fuzz harness for PROBE_FUZZ_SECONDS (default 20) over its corpus
+# (scripts/fuzz.sh, ./build-fuzz). Each phase's wall time goes to stderr.
 set -eu
 cd "$(dirname "$0")/.."
+start=$(date +%s)
+phase() { echo "test.sh: $1 done after $(($(date +%s) - start)) s" >&2; }
+
 ./scripts/build.sh
 build=${PROBE_BUILD_DIR:-build}
-cd "$build"
-ctest -j "$(nproc)" --output-on-failure
+(cd "$build" && ctest -j "$(nproc)" --output-on-failure)
+phase "build and tests"
+
+asan=${PROBE_ASAN_BUILD_DIR:-build-asan}
+if [ ! -f "$asan/CMakeCache.txt" ]; then
+  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPROBE_SANITIZE=ON >/dev/null
+fi
+cmake --build "$asan" -j "$(nproc)"
+phase "sanitizer build"
+# Why -LE: tests labelled sanitizer-slow repeat at large sizes what others check at small ones
+# and take minutes under ASan; the build above runs them. Leaks are reported (and fail).
+(cd "$asan" && ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=0 \
+  UBSAN_OPTIONS=print_stacktrace=1 ctest -j "$(nproc)" --output-on-failure -LE sanitizer-slow)
+phase "sanitizer tests"
+
+./scripts/fuzz.sh "${PROBE_FUZZ_SECONDS:-20}"
+phase "fuzzing"
