@@ -62,7 +62,10 @@ if(PROBE_FUZZ)
 endif()
 add_subdirectory(apps)
 add_subdirectory(man)
-add_subdirectory(bench)
+# The sanitizer build builds what the tests run; the benchmarks are no test.
+if(NOT PROBE_SANITIZE)
+  add_subdirectory(bench)
+endif()
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/probe-tools)
 # The batch Makefile (README, "Batch correction"): make -f /usr/share/doc/probe-tools/examples/batch/Makefile
 install(FILES examples/batch/Makefile DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples/batch)

@@ -12,8 +12,9 @@ case $seconds in '' | *[!0-9]*) echo "usage: scripts/fuzz.sh [SECONDS]" >&2; exi
 ./scripts/install-deps.sh
 build=${PROBE_FUZZ_BUILD_DIR:-build-fuzz}
 if [ ! -f "$build/CMakeCache.txt" ]; then
+  # -O1 -g1 as the sanitizer build (scripts/test.sh).
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DPROBE_FUZZ=ON >/dev/null
+    -DPROBE_FUZZ=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
 fi
 cmake --build "$build" -j "$(nproc)" --target fuzz_harnesses
 # Why: the corpus tests first, so a past finding that came back is reported as such.

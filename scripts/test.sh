@@ -15,7 +15,10 @@ phase "build and tests"
 
 asan=${PROBE_ASAN_BUILD_DIR:-build-asan}
 if [ ! -f "$asan/CMakeCache.txt" ]; then
-  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPROBE_SANITIZE=ON >/dev/null
+  # Why -O1 -g1: ASan's advice (fast enough, exact stack traces from line tables), and it
+  # compiles in much less time than -O2 -g.
+  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPROBE_SANITIZE=ON \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
 fi
 cmake --build "$asan" -j "$(nproc)"
 phase "sanitizer build"
