@@ -22,13 +22,12 @@ if [ ! -f "$asan/CMakeCache.txt" ]; then
 fi
 cmake --build "$asan" -j "$(nproc)"
 phase "sanitizer build"
-# Why -LE: tests labelled sanitizer-slow repeat at large sizes what others check at small ones
-# and take minutes under ASan; the build above runs them. Leaks fail too, but for the memory
-# kept on purpose that tests/sanitizers/lsan.supp lists.
+# Every test runs (under ASan the suite takes about 1.6 times as long). Leaks fail too, but for
+# the memory kept on purpose that tests/sanitizers/lsan.supp lists.
 supp="$(pwd)/tests/sanitizers/lsan.supp"
 (cd "$asan" && ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
   LSAN_OPTIONS="suppressions=$supp:use_tls=0:print_suppressions=0" UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest -j "$(nproc)" --output-on-failure -LE sanitizer-slow)
+  ctest -j "$(nproc)" --output-on-failure)
 phase "sanitizer tests"
 
 ./scripts/fuzz.sh "${PROBE_FUZZ_SECONDS:-20}"
