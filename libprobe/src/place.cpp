@@ -317,6 +317,11 @@ std::optional<Place> parse_coordinates(const std::string& input) {
       throw UsageError("coordinates \"" + text + "\": \"" + tokens[1] + "\" is not an angle");
     }
     double lat = 0.0, lon = 0.0;
+    // Why: D:M:S has two colons; GeographicLib 2.1's DMS::Decode corrupts memory on some
+    // angles with more ("1:1:1:1:1:1" crashes it, "2'024:06:0112:30" too).
+    for (const std::string& t : tokens)
+      if (std::count(t.begin(), t.end(), ':') > 2)
+        throw UsageError("coordinates \"" + text + "\": \"" + t + "\" is not an angle (D:M:S has two colons)");
     try {
       GeographicLib::DMS::DecodeLatLon(tokens[0], tokens[1], lat, lon);
     } catch (const GeographicLib::GeographicErr& e) {

@@ -117,6 +117,15 @@ TEST(Coordinates, LongTokensDoNotOverflowTheStack) {
   EXPECT_FALSE(parse_coordinates("Zab").has_value());        // a UPS square needs digits
 }
 
+TEST(Coordinates, AnglesWithMoreThanTwoColonsAreUsageErrors) {
+  // Regression: GeographicLib's DMS decoder corrupted memory on these (a crash, or a
+  // std::length_error out of parse_coordinates; found by the capture fuzz harness).
+  EXPECT_NE(usage_error([] { parse_coordinates(".30 2'024:06:0112:30:00"); }).find("two colons"),
+            std::string::npos);
+  usage_error([] { parse_coordinates("1:1:1:1:1:1 10"); });
+  EXPECT_NEAR(coords("53:16:00 34:19").latitude_deg, kLat, 1e-12);  // D:M:S still reads
+}
+
 TEST(Coordinates, NamesAreNotCoordinates) {
   for (const char* s : {"Moscow", "Bryansk, Russia", "Брянск", "Ada", "Route 66", "New York", "Rio de Janeiro",
                         "Nice", "Springfield, US, IL", "", "   "})
