@@ -107,6 +107,10 @@ Light parse_light(const json& j, const std::string& where, const std::string& pa
     l.azimuth_deg = az;
     l.elevation_deg = el;
   } else {
+    // Why refuse: an elevation beyond ±90° names another direction (99° is azimuth −161°,
+    // elevation 81°), which the document would then read back as other angles.
+    if (!(l.elevation_deg >= -90.0 && l.elevation_deg <= 90.0))
+      throw DataError(path, where + ".elevation_deg must be within [-90, 90]");
     l.direction = direction_from_deg(l.azimuth_deg, l.elevation_deg);
   }
   if (l.illuminance_lux < 0.0) throw DataError(path, where + ".illuminance_lux is negative");

@@ -142,6 +142,13 @@ TEST(Lights, ImpossibleValuesAreRefused) {
                DataError);
   EXPECT_NO_THROW(parse_lights(
       R"({"format": "probe-lights/1", "lights": [{"elevation_deg": 30, "rgb_irradiance": [1e20, 0, 0]}]})", "x"));
+  // Regression (found by the lights fuzz harness): elevation 99 was taken as azimuth -161,
+  // elevation 81, and the rewritten document read back as other angles.
+  for (const char* el : {"99", "-90.5"})
+    EXPECT_THROW(parse_lights(std::string(R"({"format": "probe-lights/1", "lights": [{"elevation_deg": )") + el + "}]}", "x"),
+                 DataError)
+        << el;
+  EXPECT_NO_THROW(parse_lights(R"({"format": "probe-lights/1", "lights": [{"elevation_deg": -90}]})", "x"));
 }
 
 // Regression: a file name with invalid UTF-8 made dump throw (exit 70).
