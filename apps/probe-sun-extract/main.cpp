@@ -69,6 +69,7 @@ json light_summary_json(const CutSource& c) {
   j["spread_deg"] = round6(c.spread_deg);
   j["peak_nits"] = round6(c.light.peak_nits);
   j["saturated"] = c.light.saturated;
+  j["saturation"] = c.light.extra.value("saturation", "");
   j["kind_reason"] = c.light.extra.value("kind_reason", "");
   return j;
 }
@@ -217,6 +218,7 @@ int run_extract(Options& o) {
     j["orientation_deg"] = orientation;
     j["clipped"] = range.defects.clipped();
     j["sources_found"] = res.regions_found;
+    j["sources_policy"] = e.sources == SourcePolicy::kAll ? "all" : "compact";
     json lights = json::array();
     for (const auto& s : res.sources) {
       json l = light_summary_json(s);
