@@ -238,6 +238,10 @@ int run_reconstruct(Options& o) {
     Light placed;
     placed.kind = "sun";
     placed.direction = sun.direction;
+    // The sun's disc at the capture's Earth–Sun distance, for renderers that draw lights as disks.
+    const double radius_rad = sun_angular_diameter_rad(cap.sun.earth_sun_distance_au) / 2.0;
+    placed.angular_radius_deg = radius_rad / kDeg;
+    placed.solid_angle_sr = 2.0 * 3.14159265358979323846 * (1.0 - std::cos(radius_rad));
     placed.extra["kind_reason"] = sun.placed;
     doc.lights.push_back(placed);
     sun_index = static_cast<int>(doc.lights.size()) - 1;

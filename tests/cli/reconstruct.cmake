@@ -92,7 +92,7 @@ cli_test(reconstruct.extracted-far-from-the-solar-position RC 0
   CMD "${CUT40} && ${RC_} c.exr --lights c.json --lat 53.27 --lon 34.32 --time 2005-06-21T09:00:00Z --orientation 90 --json --lights-out o.json"
   STDOUT "\"placement\":\"extracted-not-the-sun\""
   STDERR "65\\.[0-9]+ degrees from the extracted one, which stays a bright source: a new sun is placed by the solar position"
-  CHECK "test $(jq '[.lights[] | select(.kind == \"sun\")] | length' o.json) = 1 && test $(jq '[.lights[] | select(.kind == \"bright-source\")] | length' o.json) = 1")
+  CHECK "test $(jq '[.lights[] | select(.kind == \"sun\")] | length' o.json) = 1 && test $(jq '[.lights[] | select(.kind == \"bright-source\")] | length' o.json) = 1 && jq -e '.lights[] | select(.kind == \"sun\") | .angular_radius_deg > 0.26 and .angular_radius_deg < 0.27' o.json")
 # No sun extracted (all left in the map), place, time and orientation given: the sun is placed by
 # the solar position and given the model's illuminance, within the round trip's bounds.
 cli_test(reconstruct.roundtrip-no-extracted-sun RC 0
