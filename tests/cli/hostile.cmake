@@ -1,4 +1,4 @@
-# Hostile and mistaken inputs (issue 16): each is refused with its documented exit status and a
+# Hostile and mistaken inputs: each is refused with its documented exit status and a
 # message naming the field, the option or the limit (probe/limits.h), or handled; and none
 # leaves a file behind. Inputs are in*, outputs ok* (NO_LEFTOVERS).
 set(H_SKY "probe-sky -q --width 64 --sun-elevation 35 --sun-scale 0.2 -o in.exr > /dev/null")
