@@ -4,7 +4,8 @@
 # seconds, executions, coverage (libFuzzer's cov: edges, ft: features) and the corpus size.
 # A crash, leak, sanitizer report or timeout stops with its input saved in
 # build-fuzz/findings/<harness>/ and this script fails. Usage: scripts/fuzz.sh [SECONDS]
-# Environment: PROBE_FUZZ_BUILD_DIR (build-fuzz), PROBE_FUZZ_ONLY (a harness name, e.g. rgbe).
+# Environment: PROBE_FUZZ_BUILD_DIR (build-fuzz), PROBE_FUZZ_ONLY (a harness name, e.g. rgbe),
+# PROBE_FUZZ_SEED (libFuzzer's -seed; unset: a new one each run).
 set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -34,7 +35,8 @@ for corpus in tests/fuzz/corpus/*/; do
   log="$work/$name/log"
   # Why the limits: 4 KiB inputs keep executions fast (every format's header and first rows fit);
   # -timeout 10 flags an input that hangs; -rss_limit_mb 2048 one that allocates without bound.
-  if "$harness" -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+  # shellcheck disable=SC2086
+  if "$harness" -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 ${PROBE_FUZZ_SEED:+-seed=$PROBE_FUZZ_SEED} \
     -print_final_stats=1 -artifact_prefix="$build/findings/$name/" \
     "$work/$name/corpus" >"$log" 2>&1; then
     result=ok

@@ -30,5 +30,7 @@ supp="$(pwd)/tests/sanitizers/lsan.supp"
   ctest -j "$(nproc)" --output-on-failure)
 phase "sanitizer tests"
 
-./scripts/fuzz.sh "${PROBE_FUZZ_SECONDS:-20}"
+# Why a fixed seed: the test command must give the same verdict on the same tree; a finding is then
+# reproducible, and exploring with new seeds is scripts/fuzz.sh's job when run by hand.
+PROBE_FUZZ_SEED=${PROBE_FUZZ_SEED:-1} ./scripts/fuzz.sh "${PROBE_FUZZ_SECONDS:-20}"
 phase "fuzzing"

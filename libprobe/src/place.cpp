@@ -317,11 +317,17 @@ std::optional<Place> parse_coordinates(const std::string& input) {
       throw UsageError("coordinates \"" + text + "\": \"" + tokens[1] + "\" is not an angle");
     }
     double lat = 0.0, lon = 0.0;
-    // Why: D:M:S has two colons; GeographicLib 2.1's DMS::Decode corrupts memory on some
-    // angles with more ("1:1:1:1:1:1" crashes it, "2'024:06:0112:30" too).
-    for (const std::string& t : tokens)
-      if (std::count(t.begin(), t.end(), ':') > 2)
-        throw UsageError("coordinates \"" + text + "\": \"" + t + "\" is not an angle (D:M:S has two colons)");
+    // Why: GeographicLib 2.1's DMS::Decode corrupts memory on colon forms it does not expect:
+    // more than two colons ("1:1:1:1:1:1"), or colons mixed with other marks ("2'024:06:0112:30",
+    // "2''024:6:1%", found by fuzzing). So a D:M:S angle is checked here: at most two colons,
+    // and nothing but digits, points, a sign and a hemisphere letter beside them.
+    for (const std::string& t : tokens) {
+      if (t.find(':') == std::string::npos) continue;
+      const bool plain = t.find_first_not_of("0123456789.:+-NSEWnsew") == std::string::npos;
+      if (std::count(t.begin(), t.end(), ':') > 2 || !plain)
+        throw UsageError("coordinates \"" + text + "\": \"" + t +
+                         "\" is not an angle (D:M:S has at most two colons and no other marks)");
+    }
     try {
       GeographicLib::DMS::DecodeLatLon(tokens[0], tokens[1], lat, lon);
     } catch (const GeographicLib::GeographicErr& e) {

@@ -123,7 +123,11 @@ TEST(Coordinates, AnglesWithMoreThanTwoColonsAreUsageErrors) {
   EXPECT_NE(usage_error([] { parse_coordinates(".30 2'024:06:0112:30:00"); }).find("two colons"),
             std::string::npos);
   usage_error([] { parse_coordinates("1:1:1:1:1:1 10"); });
+  // Colons mixed with other marks crashed it too (found by the capture harness in CI's fuzzing).
+  usage_error([] { parse_coordinates("29 2''024:6:1%"); });
+  usage_error([] { parse_coordinates("53d16:00 34:19"); });
   EXPECT_NEAR(coords("53:16:00 34:19").latitude_deg, kLat, 1e-12);  // D:M:S still reads
+  EXPECT_NEAR(coords("53:16:00N 34:19E").latitude_deg, kLat, 1e-12);
 }
 
 TEST(Coordinates, NamesAreNotCoordinates) {
