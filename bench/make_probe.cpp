@@ -1,8 +1,8 @@
 // Benchmark input generator: a W×(W/2) lat-long sky (gradient, 1 % pixel noise so compressors
 // see camera-like data, a 0.53° sun) written with libprobe's writers. Not a test.
-#include "probe/error.h"
-#include "probe/exr_io.h"
-#include "probe/image_io.h"
+#include "probe/core/error.h"
+#include "probe/io/exr_io.h"
+#include "probe/io/image_io.h"
 
 #include <cmath>
 #include <cstdint>

@@ -1,9 +1,9 @@
 // Benchmark driver: opens a probe with libprobe's readers and makes one streaming photometry
 // pass over it (what probe-range does), printing wall time and peak RSS. Not a test.
-#include "probe/error.h"
-#include "probe/exr_io.h"
-#include "probe/image_io.h"
-#include "probe/photometry.h"
+#include "probe/core/error.h"
+#include "probe/io/exr_io.h"
+#include "probe/io/image_io.h"
+#include "probe/photometry/photometry.h"
 
 #include <sys/resource.h>
 

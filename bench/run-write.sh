@@ -1,5 +1,5 @@
 #!/bin/sh
-# Benchmark of the EXR writer (libprobe/src/exr_core_writer.cpp): `probe-convert IN.hdr -o OUT.exr`
+# Benchmark of the EXR writer (libprobe/src/io/exr_core_writer.cpp): `probe-convert IN.hdr -o OUT.exr`
 # (read RGBE, two photometry passes, write half EXR) through the core-API + libdeflate writer,
 # through OpenEXR's C++ writer (PROBE_EXR_CORE=0), and `oiiotool IN.hdr -o OUT.exr` as the peer.
 # For each: best wall time of 3 (s), the CPU time (user + sys, s) of that run — steadier than

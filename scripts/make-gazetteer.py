@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Builds the gazetteer that ships with probe-tools (data/gazetteer/gazetteer.tsv.gz, a gzipped TSV) and the
-name-folding table the C++ look-up uses (libprobe/src/place_fold.inc).
+name-folding table the C++ look-up uses (libprobe/src/capture/place_fold.inc).
 
 Source: GeoNames (https://www.geonames.org/, CC BY 4.0): cities with 15,000+ people
 (cities15000, with alternate names in every language), the country table and the US state

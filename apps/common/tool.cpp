@@ -1,10 +1,10 @@
 #include "tool.h"
 
-#include "probe/error.h"
-#include "probe/exr_io.h"
-#include "probe/format.h"
-#include "probe/image_io.h"
-#include "probe/limits.h"
+#include "probe/core/error.h"
+#include "probe/io/exr_io.h"
+#include "probe/core/number_format.h"
+#include "probe/io/image_io.h"
+#include "probe/core/limits.h"
 #include "probe/version.h"
 
 #include <signal.h>

@@ -3,8 +3,8 @@
 // diagnostics (warnings, -v notes) that go to stderr only.
 #pragma once
 
-#include "probe/image_io.h"
-#include "probe/layout.h"
+#include "probe/io/image_io.h"
+#include "probe/core/layout.h"
 
 #include <CLI/CLI.hpp>
 
@@ -50,7 +50,7 @@ enum CommonSet : unsigned {
   kReportOptions = 8,      // --json -q -v --progress --no-progress
 };
 void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets);
-// --threads N, 0 … kMaxThreads (probe/limits.h); part of kIoOptions, for tools without them.
+// --threads N, 0 … kMaxThreads (probe/core/limits.h); part of kIoOptions, for tools without them.
 CLI::Option* add_threads_option(CLI::App& app, int& threads);
 
 // UsageError naming `option` when a width × height output image is beyond kMaxPixels.
@@ -74,7 +74,7 @@ void info(const std::string& message);   // shown unless -q
 // Reports the pixel checks of a finished read (negatives set to 0, NaN set to 0) as warnings.
 void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta);
 
-// Numbers in reports (probe/format.h): v with `precision` significant digits (%g), and v rounded
+// Numbers in reports (probe/core/number_format.h): v with `precision` significant digits (%g), and v rounded
 // to 6 significant digits so that JSON stays readable and golden-testable (build notes §2.6).
 std::string num(double v, int precision = 4);
 double round6(double v);

@@ -1,16 +1,16 @@
 // probe-compensate: correct an under-estimated sun against the sky of the cut map, with a fixed
 // sun : sky ratio or a sky model's altitude-dependent one (man/probe-compensate.pod; the
-// decision and the scaling are in probe/compensate.h, the disk in probe/bake.h).
+// decision and the scaling are in probe/sun/compensate.h, the disk in probe/sun/bake.h).
 #include "tool.h"
 
-#include "probe/bake.h"
-#include "probe/compensate.h"
-#include "probe/daylight.h"
-#include "probe/error.h"
-#include "probe/exr_io.h"
-#include "probe/json_text.h"
-#include "probe/lights.h"
-#include "probe/photometry.h"
+#include "probe/sun/bake.h"
+#include "probe/sun/compensate.h"
+#include "probe/sky/daylight.h"
+#include "probe/core/error.h"
+#include "probe/io/exr_io.h"
+#include "probe/core/json_text.h"
+#include "probe/photometry/lights.h"
+#include "probe/photometry/photometry.h"
 
 #include <nlohmann/json.hpp>
 

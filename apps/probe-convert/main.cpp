@@ -2,12 +2,12 @@
 // resampling and rotation, colour-space conversion and previews (man/probe-convert.pod).
 #include "tool.h"
 
-#include "probe/colorspace.h"
-#include "probe/error.h"
-#include "probe/json_text.h"
-#include "probe/photometry.h"
-#include "probe/preview.h"
-#include "probe/resample.h"
+#include "probe/colour/colorspace.h"
+#include "probe/core/error.h"
+#include "probe/core/json_text.h"
+#include "probe/photometry/photometry.h"
+#include "probe/colour/preview.h"
+#include "probe/core/resample.h"
 
 #include <nlohmann/json.hpp>
 

@@ -2,11 +2,11 @@
 // in one streaming read each (man/probe-range.pod).
 #include "tool.h"
 
-#include "probe/error.h"
-#include "probe/extract.h"
-#include "probe/json_text.h"
-#include "probe/photometry.h"
-#include "probe/range.h"
+#include "probe/core/error.h"
+#include "probe/sun/extract.h"
+#include "probe/core/json_text.h"
+#include "probe/photometry/photometry.h"
+#include "probe/photometry/range.h"
 
 #include <nlohmann/json.hpp>
 

@@ -4,13 +4,13 @@
 // day and the orientation can be derived from the extracted sun.
 #include "tool.h"
 
-#include "probe/capture_context.h"
-#include "probe/error.h"
-#include "probe/exr_io.h"
-#include "probe/json_text.h"
-#include "probe/lights.h"
-#include "probe/photometry.h"
-#include "probe/sky_reconstruction.h"
+#include "probe/capture/capture_context.h"
+#include "probe/core/error.h"
+#include "probe/io/exr_io.h"
+#include "probe/core/json_text.h"
+#include "probe/photometry/lights.h"
+#include "probe/photometry/photometry.h"
+#include "probe/reconstruct/reconstruction.h"
 #include "probe/version.h"
 
 #include <glog/logging.h>

@@ -3,13 +3,13 @@
 // the exact illuminance integrals (man/probe-render-sphere.pod).
 #include "tool.h"
 
-#include "probe/error.h"
-#include "probe/json_text.h"
-#include "probe/lights.h"
-#include "probe/photometry.h"
-#include "probe/preview.h"
-#include "probe/render.h"
-#include "probe/render_brdf.h"
+#include "probe/core/error.h"
+#include "probe/core/json_text.h"
+#include "probe/photometry/lights.h"
+#include "probe/photometry/photometry.h"
+#include "probe/colour/preview.h"
+#include "probe/render/render.h"
+#include "probe/render/render_brdf.h"
 
 #include <nlohmann/json.hpp>
 

@@ -4,17 +4,17 @@
 // also go into the output's capture metadata.
 #include "tool.h"
 
-#include "probe/capture_context.h"
-#include "probe/capture_metadata.h"
-#include "probe/colorspace.h"
-#include "probe/daylight.h"
-#include "probe/error.h"
-#include "probe/instant.h"
-#include "probe/json_text.h"
-#include "probe/lights.h"
-#include "probe/place.h"
-#include "probe/sky_render.h"
-#include "probe/solar_position.h"
+#include "probe/capture/capture_context.h"
+#include "probe/capture/capture_stamp.h"
+#include "probe/colour/colorspace.h"
+#include "probe/sky/daylight.h"
+#include "probe/core/error.h"
+#include "probe/capture/instant.h"
+#include "probe/core/json_text.h"
+#include "probe/photometry/lights.h"
+#include "probe/capture/place.h"
+#include "probe/sky/sky_render.h"
+#include "probe/capture/solar_position.h"
 
 #include <nlohmann/json.hpp>
 

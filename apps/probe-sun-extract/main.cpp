@@ -1,15 +1,15 @@
 // probe-sun-extract: find the sun and other bright sources of a probe, cut them down to the
 // surrounding sky and replace them by directional lights of equal illuminance
-// (man/probe-sun-extract.pod; the method is in probe/extract.h).
+// (man/probe-sun-extract.pod; the method is in probe/sun/extract.h).
 #include "tool.h"
 
-#include "probe/error.h"
-#include "probe/exr_io.h"
-#include "probe/extract.h"
-#include "probe/json_text.h"
-#include "probe/lights.h"
-#include "probe/photometry.h"
-#include "probe/range.h"
+#include "probe/core/error.h"
+#include "probe/io/exr_io.h"
+#include "probe/sun/extract.h"
+#include "probe/core/json_text.h"
+#include "probe/photometry/lights.h"
+#include "probe/photometry/photometry.h"
+#include "probe/photometry/range.h"
 #include "probe/version.h"
 
 #include <nlohmann/json.hpp>

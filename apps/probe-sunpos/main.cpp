@@ -3,13 +3,13 @@
 // (man/probe-sunpos.pod).
 #include "tool.h"
 
-#include "probe/atmosphere.h"
-#include "probe/error.h"
-#include "probe/instant.h"
-#include "probe/json_text.h"
-#include "probe/place.h"
-#include "probe/solar_position.h"
-#include "probe/text_file.h"
+#include "probe/sky/atmosphere.h"
+#include "probe/core/error.h"
+#include "probe/capture/instant.h"
+#include "probe/core/json_text.h"
+#include "probe/capture/place.h"
+#include "probe/capture/solar_position.h"
+#include "probe/core/text_file.h"
 
 #include <nlohmann/json.hpp>
 

@@ -3,11 +3,11 @@
 // renderer builds, and prints the tables' bytes (EnvSampler::memory_bytes), the same from the
 // data structure's counts (w·h floats + 2 (h + 1) doubles, env_sampling.h), the float image's
 // bytes (3 w h floats) and the process's resident set before and after building the tables.
-#include "probe/env_sampling.h"
-#include "probe/error.h"
-#include "probe/image_io.h"
-#include "probe/layout.h"
-#include "probe/photometry.h"
+#include "probe/render/env_sampling.h"
+#include "probe/core/error.h"
+#include "probe/io/image_io.h"
+#include "probe/core/layout.h"
+#include "probe/photometry/photometry.h"
 
 #include <chrono>
 #include <cstdio>

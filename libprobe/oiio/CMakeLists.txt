@@ -1,5 +1,5 @@
 # libprobe-oiio.so: every format OpenImageIO reads or writes, behind probe::FormatPlugin.
-# A MODULE (dlopen'ed by libprobe/src/format_plugin.cpp, never linked), because linking OIIO
+# A MODULE (dlopen'ed by libprobe/src/io/oiio_plugin.cpp, never linked), because linking OIIO
 # costs ~0.37 s at every process start (DESIGN §2). It exports one symbol,
 # probe_format_plugin_entry; everything else, including the copy of libprobe inside it, is hidden.
 find_package(OpenImageIO CONFIG REQUIRED)

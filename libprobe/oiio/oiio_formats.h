@@ -2,7 +2,7 @@
 // float and 8-bit writers, and the mapping of probe metadata onto OIIO attributes (DESIGN §5).
 #pragma once
 
-#include "probe/codec.h"
+#include "probe/io/codec.h"
 
 #include <OpenImageIO/imageio.h>
 

@@ -2,7 +2,7 @@
 // and de-interleaved into planar RGB a strip at a time (tiled files: one band of tiles at a time).
 #include "oiio_formats.h"
 
-#include "probe/error.h"
+#include "probe/core/error.h"
 
 #include <sys/stat.h>
 

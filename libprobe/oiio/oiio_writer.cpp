@@ -2,7 +2,7 @@
 // display-referred previews, to exactly the path given (the caller does temp file + rename).
 #include "oiio_formats.h"
 
-#include "probe/error.h"
+#include "probe/core/error.h"
 
 #include <algorithm>
 #include <vector>

@@ -1,7 +1,7 @@
 // libprobe-oiio.so's one exported symbol: the FormatPlugin over the OIIO readers and writers.
 #include "oiio_formats.h"
 
-#include "probe/oiio_plugin.h"
+#include "probe/io/oiio_plugin.h"
 
 namespace probe {
 namespace {

@@ -1,5 +1,5 @@
 # Hostile and mistaken inputs: each is refused with its documented exit status and a
-# message naming the field, the option or the limit (probe/limits.h), or handled; and none
+# message naming the field, the option or the limit (probe/core/limits.h), or handled; and none
 # leaves a file behind. Inputs are in*, outputs ok* (NO_LEFTOVERS).
 set(H_SKY "probe-sky -q --width 64 --sun-elevation 35 --sun-scale 0.2 -o in.exr > /dev/null")
 set(H_CUT "${H_SKY} && probe-sun-extract -q in.exr -o in.cut.exr --lights-out in.l.json > /dev/null")

@@ -3,9 +3,9 @@
 // resolve_capture_place, capture_site and capture_time. One input line per field, in the order
 // of kFields; an empty line leaves the field out.
 #include "fuzz_input.h"
-#include "probe/capture_context.h"
-#include "probe/image.h"
-#include "probe/instant.h"
+#include "probe/capture/capture_context.h"
+#include "probe/core/image.h"
+#include "probe/capture/instant.h"
 
 #include <cmath>
 #include <optional>

@@ -1,8 +1,8 @@
 // Fuzzes the ZIP/ZIPS scanline EXR path through OpenEXR's core API (ExrCoreReader): our part
 // and channel choice, chunk table walk, inflation with libdeflate and the rows it scatters.
-#include "exr_core_reader.h"
+#include "io/exr_core_reader.h"
 #include "fuzz_input.h"
-#include "probe/exr_io.h"
+#include "probe/io/exr_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static probe::fuzz::InputFile file(".exr");

@@ -1,8 +1,8 @@
 // Fuzzes write_exr_patched with the fuzzed file as its source: our header checks, the chunk
 // table walk, copying chunks compressed, and decoding, patching and re-encoding changed ones.
 #include "fuzz_input.h"
-#include "probe/exr_io.h"
-#include "probe/image.h"
+#include "probe/io/exr_io.h"
+#include "probe/core/image.h"
 
 #include <openexr.h>
 

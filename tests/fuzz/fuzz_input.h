@@ -2,8 +2,8 @@
 // bounds that keep one input's work small (libFuzzer runs hundreds of inputs a second).
 #pragma once
 
-#include "probe/codec.h"
-#include "probe/error.h"
+#include "probe/io/codec.h"
+#include "probe/core/error.h"
 
 #include <unistd.h>
 

@@ -1,7 +1,7 @@
 // Fuzzes the time notations (parse_time: ISO 8601, offsets, local times in an IANA zone) and
 // checks that every accepted time is a valid UTC instant. Input lines: the time, the zone.
 #include "fuzz_input.h"
-#include "probe/instant.h"
+#include "probe/capture/instant.h"
 
 #include <optional>
 

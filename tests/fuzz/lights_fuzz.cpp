@@ -1,7 +1,7 @@
 // Fuzzes the lights document reader (parse_lights) and checks that what it accepts survives a
 // write and a second read unchanged (dump_lights is the writer every tool uses).
 #include "fuzz_input.h"
-#include "probe/lights.h"
+#include "probe/photometry/lights.h"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
 // Fuzzes the portable float map reader (open_pfm): header, byte order, truncated data.
 #include "fuzz_input.h"
-#include "probe/pfm.h"
+#include "probe/io/pfm.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static probe::fuzz::InputFile file(".pfm");

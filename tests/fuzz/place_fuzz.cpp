@@ -2,7 +2,7 @@
 // GeographicLib), name folding, and gazetteer look-ups (resolve_place). Checks that accepted
 // coordinates are on the globe.
 #include "fuzz_input.h"
-#include "probe/place.h"
+#include "probe/capture/place.h"
 
 #include <cmath>
 #include <optional>

@@ -1,7 +1,7 @@
 // A UTC instant from its fields, for tests.
 #pragma once
 
-#include "probe/instant.h"
+#include "probe/capture/instant.h"
 
 namespace probe::testing {
 

@@ -1,0 +1,59 @@
+#include "probe/io/codec.h"
+
+#include <algorithm>
+#include <future>
+#include <vector>
+
+namespace probe {
+
+Image read_all(RowSource& src) {
+  Image img = Image::uninitialized(src.width(), src.height());
+  img.meta = src.meta();
+  const std::size_t w = static_cast<std::size_t>(src.width());
+  while (src.next_row() < src.height()) {
+    const int y = src.next_row();
+    int n = src.preferred_strip();
+    if (n < 1) n = 1;
+    if (y + n > src.height()) n = src.height() - y;
+    src.read_rows(n, img.plane(0) + y * w, img.plane(1) + y * w, img.plane(2) + y * w);
+  }
+  return img;
+}
+
+void for_each_strip(RowSource& src,
+                    const std::function<void(int, int, const float*, const float*, const float*)>& fn) {
+  const std::size_t w = static_cast<std::size_t>(src.width());
+  const int strip = std::max(1, src.preferred_strip());
+  struct Buffer {
+    std::vector<float> r, g, b;
+    int y0 = 0, n = 0;
+  };
+  Buffer buf[2];
+  for (Buffer& b : buf) b.r.resize(w * strip), b.g.resize(w * strip), b.b.resize(w * strip);
+  auto fill = [&src, strip](Buffer& b) {
+    b.y0 = src.next_row();
+    b.n = std::min(strip, src.height() - b.y0);
+    if (b.n > 0) src.read_rows(b.n, b.r.data(), b.g.data(), b.b.data());
+  };
+  fill(buf[0]);
+  int cur = 0;
+  while (buf[cur].n > 0) {
+    Buffer& next = buf[1 - cur];
+    std::future<void> pending;
+    if (src.next_row() < src.height()) {
+      pending = std::async(std::launch::async, fill, std::ref(next));
+    } else {
+      next.n = 0;
+    }
+    try {
+      fn(buf[cur].y0, buf[cur].n, buf[cur].r.data(), buf[cur].g.data(), buf[cur].b.data());
+    } catch (...) {
+      if (pending.valid()) pending.wait();  // never leave the reader running on freed buffers
+      throw;
+    }
+    if (pending.valid()) pending.get();
+    cur = 1 - cur;
+  }
+}
+
+}  // namespace probe
