@@ -42,6 +42,19 @@ void info(const std::string& m) {
   if (!g_quiet) std::cerr << g_name << ": " << m << "\n";
 }
 
+ProbeOptions CommonOptions::probe_options(LightsFrom lights_from, const std::optional<std::string>& lights_file) const {
+  ProbeOptions p;
+  p.read = read_options();
+  p.layout = layout;
+  p.orientation_deg = orientation_deg;
+  p.colorspace = colorspace;
+  p.nits_per_unit = nits_per_unit;
+  p.calibrate_lux = calibrate_lux;
+  p.lights_from = lights_from;
+  p.lights_file = lights_file;
+  return p;
+}
+
 ReadOptions CommonOptions::read_options() const {
   ReadOptions r;
   r.subimage = subimage;
@@ -82,40 +95,59 @@ bool CommonOptions::show_progress() const {
   return progress || ::isatty(STDERR_FILENO);
 }
 
-void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets) {
-  if (sets & kProbeOptions) {
-    app.add_option("--layout", o.layout,
-                   "Input layout: latlong, mirrorball, angular, cube-vcross, cube-hcross, "
-                   "cube-strip (default: from metadata or aspect ratio)");
-    app.add_option("--orientation", o.orientation_deg,
-                   "Compass azimuth (degrees clockwise from north) the map centre faces "
-                   "(default: file metadata, else 0)");
-    app.add_option("--colorspace", o.colorspace,
-                   "OpenColorIO name of the input colour space (default: file metadata, else lin_rec709)");
-  }
-  if (sets & kPhotometryOptions) {
-    app.add_option("--nits-per-unit", o.nits_per_unit, "cd/m² per unit of pixel luminance");
-    app.add_option("--calibrate-lux", o.calibrate_lux,
-                   "Scale so the upper hemisphere's horizontal illuminance is this many lux");
-  }
-  if (sets & kIoOptions) {
-    app.add_option("--subimage", o.subimage, "EXR part / subimage to read (default: first RGB one)")
-        ->check(CLI::NonNegativeNumber);
-    app.add_flag("--allow-ldr", o.allow_ldr, "Accept 8/16-bit images (decoded from sRGB)");
-    app.add_option("--nan", o.nan, "NaN/Inf pixels: error (exit 65) or zero")
-        ->check(CLI::IsMember({"error", "zero"}))
-        ->capture_default_str();
-    add_threads_option(app, o.threads);
-  }
-  if (sets & kReportOptions) {
-    app.add_flag("--json", o.json, "Machine-readable results on stdout, one JSON object per line");
-    app.add_flag("-q,--quiet", o.quiet, "No warnings or notes on stderr");
-    app.add_flag("-v,--verbose", o.verbose, "More notes on stderr");
-    auto* p = app.add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
-    auto* np = app.add_flag("--no-progress", o.no_progress, "Never show progress");
-    p->excludes(np);
-    app.get_option("--quiet")->excludes("--verbose");
-  }
+void add_layout_option(CLI::App& app, CommonOptions& o) {
+  app.add_option("--layout", o.layout,
+                 "Input layout: latlong, mirrorball, angular, cube-vcross, cube-hcross, "
+                 "cube-strip (default: from metadata or aspect ratio)");
+}
+
+void add_orientation_option(CLI::App& app, CommonOptions& o) {
+  app.add_option("--orientation", o.orientation_deg,
+                 "Compass azimuth (degrees clockwise from north) the map centre faces "
+                 "(default: file metadata, else 0)");
+}
+
+void add_colorspace_option(CLI::App& app, CommonOptions& o) {
+  app.add_option("--colorspace", o.colorspace,
+                 "OpenColorIO name of the input colour space (default: file metadata, else lin_rec709)");
+}
+
+void add_photometry_options(CLI::App& app, CommonOptions& o) {
+  app.add_option("--nits-per-unit", o.nits_per_unit, "cd/m² per unit of pixel luminance");
+  app.add_option("--calibrate-lux", o.calibrate_lux,
+                 "Scale so the upper hemisphere's horizontal illuminance is this many lux");
+}
+
+void add_read_options(CLI::App& app, CommonOptions& o) {
+  app.add_option("--subimage", o.subimage, "EXR part / subimage to read (default: first RGB one)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--allow-ldr", o.allow_ldr, "Accept 8/16-bit images (decoded from sRGB)");
+  app.add_option("--nan", o.nan, "NaN/Inf pixels: error (exit 65) or zero")
+      ->check(CLI::IsMember({"error", "zero"}))
+      ->capture_default_str();
+}
+
+void add_report_options(CLI::App& app, CommonOptions& o) {
+  app.add_flag("--json", o.json, "Machine-readable results on stdout, one JSON object per line");
+  app.add_flag("-q,--quiet", o.quiet, "No warnings or notes on stderr");
+  app.add_flag("-v,--verbose", o.verbose, "More notes on stderr");
+  app.get_option("--quiet")->excludes("--verbose");
+}
+
+void add_progress_options(CLI::App& app, CommonOptions& o) {
+  auto* p = app.add_flag("--progress", o.progress, "Show progress even when stderr is not a terminal");
+  auto* np = app.add_flag("--no-progress", o.no_progress, "Never show progress");
+  p->excludes(np);
+}
+
+void add_probe_input_options(CLI::App& app, CommonOptions& o, bool photometry, ProbeInput orientation) {
+  add_layout_option(app, o);
+  if (orientation == ProbeInput::kWithOrientation) add_orientation_option(app, o);
+  add_colorspace_option(app, o);
+  if (photometry) add_photometry_options(app, o);
+  add_read_options(app, o);
+  add_threads_option(app, o.threads);
+  add_report_options(app, o);
 }
 
 CLI::Option* add_threads_option(CLI::App& app, int& threads) {
@@ -236,17 +268,16 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   return finish(parse_and_run(app, argc, argv, body));
 }
 
-void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta) {
-  if (c.negative > 0)
-    warn("\"" + path + "\": " + std::to_string(c.negative) +
-         " negative channel values set to 0, the first at pixel (" + std::to_string(c.first_negative_x) +
-         ", " + std::to_string(c.first_negative_y) + ")");
-  if (c.nan + c.inf > 0)
-    warn("\"" + path + "\": " + std::to_string(c.nan + c.inf) +
-         " NaN/Inf channel values set to 0 (--nan zero), the first at pixel (" +
-         std::to_string(c.first_bad_x) + ", " + std::to_string(c.first_bad_y) + ")");
-  if (meta.alpha_ignored) warn("\"" + path + "\": alpha channel ignored");
+const Diagnostics& diagnostics() {
+  static const Diagnostics d{warn, note, info};
+  return d;
 }
+
+void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta) {
+  probe::report_census(path, c, meta, diagnostics());
+}
+
+std::ostream& report_stream(bool stdout_taken) { return stdout_taken ? std::cerr : std::cout; }
 
 std::string num(double v, int precision) { return format_sig(v, precision); }
 

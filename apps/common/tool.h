@@ -3,8 +3,10 @@
 // diagnostics (warnings, -v notes) that go to stderr only.
 #pragma once
 
-#include "probe/io/image_io.h"
+#include "probe/core/diagnostics.h"
 #include "probe/core/layout.h"
+#include "probe/io/image_io.h"
+#include "probe/probe.h"
 
 #include <CLI/CLI.hpp>
 
@@ -32,6 +34,9 @@ struct CommonOptions {
   bool no_progress = false;  // --no-progress
 
   ReadOptions read_options() const;
+  // What the options say about the input probe, for open_probe().
+  ProbeOptions probe_options(LightsFrom lights_from = LightsFrom::kNone,
+                             const std::optional<std::string>& lights_file = std::nullopt) const;
   // The layout for an image: --layout if given (checked against the size), else the file's
   // attribute or its aspect ratio. Throws DataError naming the file when undecidable.
   Layout resolve_layout(const std::string& path, int width, int height,
@@ -42,16 +47,22 @@ struct CommonOptions {
   bool show_progress() const;
 };
 
-// Which groups of common options a tool takes.
-enum CommonSet : unsigned {
-  kIoOptions = 1,          // --subimage --allow-ldr --nan --threads
-  kProbeOptions = 2,       // --layout --orientation --colorspace
-  kPhotometryOptions = 4,  // --nits-per-unit --calibrate-lux
-  kReportOptions = 8,      // --json -q -v --progress --no-progress
-};
-void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets);
-// --threads N, 0 … kMaxThreads (probe/core/limits.h); part of kIoOptions, for tools without them.
+// The common options, registered one by one: a tool adds those it reads, in this order (the
+// order --help lists them in).
+void add_layout_option(CLI::App& app, CommonOptions& o);       // --layout
+void add_orientation_option(CLI::App& app, CommonOptions& o);  // --orientation
+void add_colorspace_option(CLI::App& app, CommonOptions& o);   // --colorspace
+void add_photometry_options(CLI::App& app, CommonOptions& o);  // --nits-per-unit --calibrate-lux
+void add_read_options(CLI::App& app, CommonOptions& o);        // --subimage --allow-ldr --nan
+// --threads N, 0 … kMaxThreads (probe/core/limits.h).
 CLI::Option* add_threads_option(CLI::App& app, int& threads);
+void add_report_options(CLI::App& app, CommonOptions& o);      // --json -q -v
+void add_progress_options(CLI::App& app, CommonOptions& o);    // --progress --no-progress
+// The options of a tool that reads a probe: layout, orientation (unless the tool has no use for
+// it), colour space, photometry (when asked), reading, threads, reports.
+enum class ProbeInput { kWithOrientation, kWithoutOrientation };
+void add_probe_input_options(CLI::App& app, CommonOptions& o, bool photometry,
+                             ProbeInput orientation = ProbeInput::kWithOrientation);
 
 // UsageError naming `option` when a width × height output image is beyond kMaxPixels.
 void check_output_size(long long width, long long height, const std::string& option);
@@ -71,8 +82,14 @@ void warn(const std::string& message);
 void note(const std::string& message);   // shown with -v
 void info(const std::string& message);   // shown unless -q
 
+// The library's diagnostics sink, wired to warn, note and info.
+const Diagnostics& diagnostics();
+
 // Reports the pixel checks of a finished read (negatives set to 0, NaN set to 0) as warnings.
 void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta);
+
+// Where a report goes: standard output, or standard error when an output took standard output.
+std::ostream& report_stream(bool stdout_taken);
 
 // Numbers in reports (probe/core/number_format.h): v with `precision` significant digits (%g), and v rounded
 // to 6 significant digits so that JSON stays readable and golden-testable (build notes §2.6).

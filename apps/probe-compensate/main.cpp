@@ -318,6 +318,6 @@ int main(int argc, char** argv) {
   app.add_option("--disk-radius-deg", o.disk_radius_deg,
                  "Angular radius of the baked disk (default: the sun's, 0.2665 at mean distance)")
       ->needs(bk);
-  cli::add_common_options(app, o.common, cli::kIoOptions | cli::kProbeOptions | cli::kReportOptions);
+  cli::add_probe_input_options(app, o.common, /*photometry=*/false);
   return cli::run(app, argc, argv, [&] { return run_compensate(o); });
 }

@@ -201,7 +201,6 @@ int main(int argc, char** argv) {
                  "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab")
       ->capture_default_str();
   app.add_flag("--in-place", o.in_place, "Allow the output to be the input file");
-  cli::add_common_options(app, o.common,
-                          cli::kIoOptions | cli::kProbeOptions | cli::kPhotometryOptions | cli::kReportOptions);
+  cli::add_probe_input_options(app, o.common, /*photometry=*/true);
   return cli::run(app, argc, argv, [&] { return convert(o); });
 }

@@ -306,8 +306,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-sources", o.no_sources,
                "Skip the source search (the sun : sky ratio): a pass of a few strips, no luminance map");
-  cli::add_common_options(app, o.common,
-                          cli::kIoOptions | cli::kProbeOptions | cli::kPhotometryOptions | cli::kReportOptions);
+  cli::add_probe_input_options(app, o.common, /*photometry=*/true);
   tsv->excludes(app.get_option("--json"));
   return cli::run(app, argc, argv, [&] { return run_range(o); });
 }

@@ -362,7 +362,6 @@ int main(int argc, char** argv) {
   app.add_option("--samples", o.samples, "Sky sample directions for calibration and fits")
       ->check(CLI::Range(100, 1000000))
       ->capture_default_str();
-  cli::add_common_options(app, o.common, cli::kIoOptions | cli::kProbeOptions | cli::kPhotometryOptions |
-                                             cli::kReportOptions);
+  cli::add_probe_input_options(app, o.common, /*photometry=*/true);
   return cli::run(app, argc, argv, [&] { return run_reconstruct(o); });
 }

@@ -421,7 +421,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--validate-samples", o.validate_samples, "--validate: Monte Carlo samples per point")
       ->capture_default_str();
-  cli::add_common_options(app, o.common,
-                          cli::kIoOptions | cli::kProbeOptions | cli::kPhotometryOptions | cli::kReportOptions);
+  cli::add_probe_input_options(app, o.common, /*photometry=*/true, cli::ProbeInput::kWithoutOrientation);
+  cli::add_progress_options(app, o.common);
   return cli::run(app, argc, argv, [&] { return run_render(o); });
 }

@@ -367,7 +367,7 @@ int main(int argc, char** argv) {
   app.add_option("--trees", o.defects.trees_fraction, "Defect: foliage hiding about this fraction of the low sky")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--seed", o.defects.seed, "Seed of the noise, skyline and foliage")->capture_default_str();
-  cli::add_common_options(app, o.common, cli::kReportOptions);
+  cli::add_report_options(app, o.common);
   app.add_option("--orientation", o.common.orientation_deg,
                  "Compass azimuth the map centre faces (default 0: north)");
   cli::add_threads_option(app, o.common.threads);

@@ -1,0 +1,50 @@
+// Writing a tool's output map, patched or whole (probe/io/map_write.h).
+#include "probe/io/map_write.h"
+
+#include "probe/io/exr_io.h"
+
+namespace probe {
+
+MapWrite write_map(AtomicOutput& out, const std::string& target, const std::string& source, const Image& img,
+                   const std::vector<int>& changed_rows, const MapWriteOptions& o, const std::string& what,
+                   const Diagnostics& diag) {
+  MapWrite w;
+  // Why patch: an EXR input written with its own compression and precision needs only the
+  // chunks holding changed pixels re-encoded; the rest is copied compressed (16k: a file copy
+  // instead of seconds of compression), and every untouched pixel and attribute stays as it was.
+  const bool exr_out = target == "-" || extension_of(target) == "exr";
+  if (!exr_out) w.reason = "the output is not EXR";
+  else if (source == "-") w.reason = "the input is standard input";
+  else if (img.meta.format != "openexr") w.reason = "the input is not EXR";
+  else if (o.float_out) w.reason = "--float";
+  else if (o.compression) w.reason = "--compression";
+  else {
+    bool patched = false;
+    out.write([&](const std::string& temp) { patched = write_exr_patched(temp, source, img, changed_rows, &w.reason); });
+    if (patched) {
+      w.mode = "patched";
+      w.compression = img.meta.compression;
+      diag.note("\"" + target + "\": the input's chunks copied, only those with " + what + " re-encoded");
+      return w;
+    }
+  }
+  w.mode = "whole";
+  WriteOptions wo;
+  // Why the input's precision by default: the output is the input minus or plus a few pixels;
+  // writing a float input as half would lose more than the change.
+  wo.half = !o.float_out && img.meta.pixel_type != "float" && o.half_holds_values;
+  // Why not a lossy input's compression: it would change every pixel left alone and round the
+  // changed ones, so the map would no longer balance the lights' energy.
+  wo.compression = o.compression.value_or(exr_rewrite_compression(img.meta));
+  if (exr_out) {
+    w.compression = wo.compression;
+    diag.note("\"" + target + "\": the whole image written (" + w.reason + ")");
+  }
+  if (exr_out && !o.compression && img.meta.format == "openexr" && wo.compression != img.meta.compression)
+    diag.note("\"" + target + "\": written with " + wo.compression + ", not the input's lossy " + img.meta.compression +
+              " (--compression " + img.meta.compression + " keeps it)");
+  for (const auto& n : write_image(out, img, wo)) diag.note("\"" + target + "\": " + n);
+  return w;
+}
+
+}  // namespace probe
