@@ -1,0 +1,52 @@
+// probe-render-sphere's pipeline: the reference renderer's scene (a sphere on a ground plane lit
+// by a probe and its lights), --validate (the Monte Carlo illuminance against the exact
+// integrals, and lights counted twice), --compare and --side-by-side (two renders in one image),
+// and --make-table (tabulated BRDFs).
+#pragma once
+
+#include "probe/core/diagnostics.h"
+#include "probe/probe.h"
+#include "probe/render/render.h"
+
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace probe {
+
+// The command line's words (man/probe-render-sphere.pod).
+struct RenderJob {
+  std::string input, lights, output, png;
+  ProbeOptions probe;  // layout, colour space, photometry, reading
+  std::string material = "lambert";
+  std::string sampling = "mis";
+  RenderSettings s;
+  bool no_ground = false;
+  std::optional<double> exposure_ev;
+  bool validate = false;
+  double tolerance = 0.01;
+  long validate_samples = 1000000;
+  std::string make_table;
+  std::string compare;
+  std::string compare_lights;
+  bool no_lights = false;
+  bool light_disks = false;
+  std::vector<std::string> side_by_side;
+  std::vector<std::string> extra_spheres;
+  bool json = false;   // --validate's report as JSON
+  int threads = 0;
+};
+
+// A material name --material and --extra-sphere accept: lambert, mirror, ggx, dielectric, table:FILE.
+bool valid_material(const std::string& name);
+
+// Render progress: tiles done of total, and whether this is the last image.
+using RenderProgress = std::function<void(int done, int total, bool last_image)>;
+
+// Runs the job: renders, validates or composes as asked, writing its outputs; --validate's report
+// goes to `report`. Returns the exit status (1 when a validation fails).
+int run_render_sphere(RenderJob& job, std::ostream& report, const Diagnostics& diag, const RenderProgress& progress);
+
+}  // namespace probe
