@@ -269,7 +269,8 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
 }
 
 const Diagnostics& diagnostics() {
-  static const Diagnostics d{warn, note, info};
+  static const Diagnostics d{warn, note, info,
+                             [](const std::string& m) { std::cerr << g_name << ": error: " << m << "\n"; }};
   return d;
 }
 
