@@ -155,11 +155,6 @@ CLI::Option* add_threads_option(CLI::App& app, int& threads) {
       ->check(CLI::Range(0, kMaxThreads));
 }
 
-void check_output_size(long long width, long long height, const std::string& option) {
-  const std::string problem = pixel_limit_problem(width, height);
-  if (!problem.empty()) throw UsageError(option + ": " + problem);
-}
-
 const std::vector<std::string>& command_line() { return g_args; }
 
 namespace {

@@ -64,9 +64,6 @@ enum class ProbeInput { kWithOrientation, kWithoutOrientation };
 void add_probe_input_options(CLI::App& app, CommonOptions& o, bool photometry,
                              ProbeInput orientation = ProbeInput::kWithOrientation);
 
-// UsageError naming `option` when a width × height output image is beyond kMaxPixels.
-void check_output_size(long long width, long long height, const std::string& option);
-
 // Parses argv and runs body; returns the exit status (DESIGN §6). Never lets an exception out.
 // Every floating-point option refuses NaN and infinities, and every unsigned one a minus sign
 // (CLI11 accepts both), with a usage error (64). Standard output is flushed at the end: a write

@@ -4,6 +4,8 @@
 // also go into the output's capture metadata.
 #include "tool.h"
 
+#include "probe/core/limits.h"
+
 #include "probe/capture/capture_context.h"
 #include "probe/capture/capture_stamp.h"
 #include "probe/colour/colorspace.h"
@@ -193,7 +195,7 @@ int run_sky(const Options& o) {
   int w = 0, h = 0;
   const LayoutKind kind = parse_layout(o.layout);
   default_size(kind, o.width, &w, &h);
-  cli::check_output_size(w, h, "--width");
+  check_output_size(w, h, "--width");
   const Layout layout(kind, w, h);
   Image img;
   const SkyTruth t = render_sky(layout, spec, &img);

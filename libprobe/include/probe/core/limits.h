@@ -41,4 +41,7 @@ inline constexpr int kMaxThreads = 1024;
 // Sizes of zero or below are left to the caller's own checks.
 std::string pixel_limit_problem(std::int64_t width, std::int64_t height);
 
+// UsageError naming `option` when a width × height output image is beyond kMaxPixels.
+void check_output_size(std::int64_t width, std::int64_t height, const std::string& option);
+
 }  // namespace probe
