@@ -1,308 +1,31 @@
 // probe-sky: synthetic probes from standard sky models with a sun disk of exact energy, a
-// Lambertian ground and optional capture defects, with their ground truth (man/probe-sky.pod).
-// The sun is placed by its elevation and azimuth, or by a place and a time (NREL SPA), which then
-// also go into the output's capture metadata.
+// Lambertian ground and optional capture defects, with their ground truth (man/probe-sky.pod;
+// the pipeline is in probe/pipeline/sky.h). The sun is placed by its elevation and azimuth, or by
+// a place and a time (NREL SPA), which then also go into the output's capture metadata.
 #include "tool.h"
 
-#include "probe/core/limits.h"
-
-#include "probe/capture/capture_context.h"
-#include "probe/capture/capture_stamp.h"
-#include "probe/colour/colorspace.h"
-#include "probe/sky/daylight.h"
 #include "probe/core/error.h"
-#include "probe/capture/instant.h"
 #include "probe/core/json_text.h"
-#include "probe/photometry/lights.h"
-#include "probe/capture/place.h"
-#include "probe/sky/sky_render.h"
-#include "probe/capture/solar_position.h"
+#include "probe/pipeline/sky.h"
+#include "probe/sky/sky_model.h"
 
-#include <nlohmann/json.hpp>
-
-#include <cmath>
-#include <cstdio>
 #include <iostream>
 
 namespace {
 
 using namespace probe;
-using json = nlohmann::ordered_json;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct Options {
   cli::CommonOptions common;
-  std::string output;
-  std::optional<std::string> truth;
-  std::string model = "cie:12";
-  std::optional<double> sun_elevation_deg;
-  std::optional<double> sun_azimuth_deg;
-  std::optional<std::string> place, lat, lon, time, tz;
-  std::optional<double> elevation_m;
-  std::optional<double> zenith_luminance, sky_illuminance;
-  std::optional<std::string> ies_sky;  // default: ies_condition_of(the model)
-  std::optional<double> sun_illuminance;
-  bool no_sun = false;
-  std::optional<double> sun_diameter_deg;
-  std::optional<int> day_of_year;
-  double ground_albedo = 0.2;
-  std::string layout = "latlong";
-  int width = 2048;
-  double nits_per_unit = 179.0;
-  bool float_out = false;
-  std::string compression = "zip";
-  CaptureDefects defects;
+  SkyJob job;
 };
 
-IesSky ies_condition(const std::string& s) {
-  return s == "clear" ? IesSky::kClear : s == "partly-cloudy" ? IesSky::kPartlyCloudy : IesSky::kOvercast;
-}
-
-// The sun placed by a place and a time: where, when, and the SPA's answer.
-struct SunFromTime {
-  Place place;
-  Site site;
-  ParsedTime time;
-  SolarPosition position;
-  int day_of_year = 1;
-};
-
-// Resolves --place or --lat/--lon and --time, and computes the apparent solar position. A sun
-// below the horizon is a usage error: the sky models are daytime skies.
-SunFromTime sun_from_place_and_time(const Options& o) {
-  SunFromTime s;
-  std::string how;
-  s.place = *resolve_capture_place({o.place, o.lat, o.lon}, ImageMeta{}, &how);  // given: run_sky checked
-  s.site = capture_site(s.place, o.elevation_m);
-  const std::string zone = resolve_time_zone(o.tz, s.place);
-  // Why: coordinates carry no zone, and the library's "give a time zone" does not name the option.
-  // (Read as UTC only to tell a local time, which comes back with the zone, from Z or an offset.)
-  if (zone.empty() && !parse_time(*o.time, "UTC").zone.empty())
-    throw UsageError("--time " + *o.time + " is a local time and " + place_label(s.place) +
-                     " has no time zone: give --tz ZONE, or Z or an offset (+03:00)");
-  // Why no --ambiguous: clocks go back at night, when there is no daytime sky to render.
-  s.time = parse_time(*o.time, zone);
-  s.position = solar_position(s.time.utc, s.site);
-  s.day_of_year = day_of_year(s.time.utc);
-  const double elevation = 90.0 - s.position.zenith_deg;
-  if (elevation < 0.0)
-    throw UsageError("the sun is below the horizon at " + format_iso8601(s.time.utc) + " in " +
-                     place_label(s.place) + " (elevation " + cli::fixed(elevation, 2) +
-                     " degrees); probe-sky renders daytime skies");
-  return s;
-}
-
-json place_and_time_json(const SunFromTime& s, const std::string& input_time) {
-  json place;
-  place["label"] = place_label(s.place);
-  if (s.place.geonames_id != 0) {
-    place["name"] = s.place.name;
-    place["country_code"] = s.place.country_code;
-    place["geonames_id"] = s.place.geonames_id;
-  }
-  place["latitude_deg"] = s.site.latitude_deg;
-  place["longitude_deg"] = s.site.longitude_deg;
-  place["elevation_m"] = s.site.elevation_m;
-  if (!s.place.time_zone.empty()) place["time_zone"] = s.place.time_zone;
-  json time;
-  time["input"] = input_time;
-  time["utc"] = format_iso8601(s.time.utc);
-  time["utc_offset_s"] = s.time.utc_offset_s;
-  if (!s.time.zone.empty()) {
-    time["time_zone"] = s.time.zone;
-    time["zone_abbreviation"] = s.time.abbreviation;
-  }
-  const SolarPosition& p = s.position;
-  json sun;
-  sun["algorithm"] = "NREL SPA, apparent (refracted) topocentric position";
-  sun["elevation_deg"] = 90.0 - p.zenith_deg;
-  sun["azimuth_deg"] = p.azimuth_deg;
-  sun["true_elevation_deg"] = 90.0 - p.true_zenith_deg;
-  sun["refraction_deg"] = p.refraction_deg;
-  sun["pressure_hpa"] = s.site.pressure_hpa;
-  sun["temperature_c"] = s.site.temperature_c;
-  sun["earth_sun_distance_au"] = p.earth_sun_distance_au;
-  sun["angular_radius_deg"] = p.angular_radius_deg;
-  sun["delta_t_s"] = p.delta_t_s;
-  return json{{"place", place}, {"time", time}, {"solar_position", sun}};
-}
-
-int run_sky(const Options& o) {
-  const cli::CommonOptions& c = o.common;
-  cli::set_verbosity(c.quiet, c.verbose);
-  const bool by_time = o.time.has_value();
-  if (!by_time && (o.place || o.lat || o.lon || o.elevation_m || o.tz))
-    throw UsageError("--place, --lat, --lon, --elevation-m and --tz place the sun with --time");
-  if (by_time && !o.place && !(o.lat && o.lon))
-    throw UsageError("--time needs --place or both --lat and --lon");
-  if (!by_time && !o.sun_elevation_deg)
-    throw UsageError("give the sun's position: --sun-elevation DEG [--sun-azimuth DEG], or --place (or --lat "
-                     "and --lon) and --time");
-  for (double v : {o.sun_elevation_deg.value_or(0.0), o.sun_azimuth_deg.value_or(0.0), o.defects.exposure_ev})
-    if (!std::isfinite(v)) throw UsageError("angles and exposures must be finite numbers");
-  if (o.sun_elevation_deg && (*o.sun_elevation_deg < 0.0 || *o.sun_elevation_deg > 90.0))
-    throw UsageError("--sun-elevation must be within 0…90 degrees");
-  if (!(o.defects.sun_scale > 0.0)) throw UsageError("--sun-scale must be positive");
-  std::optional<SunFromTime> when;
-  if (by_time) when = sun_from_place_and_time(o);
-  const double sun_elevation_deg = when ? 90.0 - when->position.zenith_deg : *o.sun_elevation_deg;
-  const double sun_azimuth_deg = when ? when->position.azimuth_deg : o.sun_azimuth_deg.value_or(180.0);
-  const std::optional<int> doy = when ? std::optional<int>(when->day_of_year) : o.day_of_year;
-  OutputSet outputs;  // every output created now: an unwritable one fails early (73)
-  AtomicOutput& out = *outputs.add(o.output, "-o");
-  AtomicOutput* truth_out = o.truth ? outputs.add(*o.truth, "--truth") : nullptr;
-  const double orientation = c.resolve_orientation(ImageMeta{});
-  const double alpha = sun_elevation_deg * kDeg;
-  const double map_azimuth = sun_azimuth_deg - orientation;  // compass = map + orientation
-  const Vec3 sun = direction_from_deg(map_azimuth, sun_elevation_deg);
-
-  SkyRenderSpec spec;
-  spec.sky = parse_sky_spec(o.model);
-  spec.sun_direction = sun;
-  spec.ground_albedo = o.ground_albedo;
-  spec.nits_per_unit = o.nits_per_unit;
-  spec.threads = c.threads;
-  // The absolute scales follow the sky's type unless --ies-sky says otherwise: an overcast type
-  // gets RP-21's overcast sky and no direct sun (--sun-illuminance gives it one).
-  const IesSky ies = o.ies_sky ? ies_condition(*o.ies_sky) : ies_condition_of(spec.sky);
-  const std::string ies_name(ies_condition_name(ies));
-  const std::string daylight_rule = o.ies_sky ? "--ies-sky" : "the model's type (" + spec.sky.name() + ")";
-  DaylightOptions dl;
-  dl.day_of_year = doy;
-  // Why Kasten–Young: RP-21's secant air mass diverges towards the horizon; KY 1989 stays finite.
-  dl.air_mass = AirMassModel::kKastenYoung1989;
-  const double factor = SkyModel(spec.sky, sun).horizontal_factor_sr();
-  std::string scale_rule;
-  if (o.zenith_luminance) {
-    spec.zenith_luminance_nits = *o.zenith_luminance;
-    scale_rule = "--zenith-luminance";
-  } else {
-    const double e_sky = o.sky_illuminance ? *o.sky_illuminance : ies_sky_horizontal_lux(ies, alpha);
-    scale_rule = o.sky_illuminance ? "--sky-illuminance" : "IES RP-21 " + ies_name + " sky illuminance";
-    spec.zenith_luminance_nits = factor > 0.0 ? e_sky / factor : 0.0;
-  }
-  const double e_dn = o.no_sun ? 0.0 : o.sun_illuminance ? *o.sun_illuminance : ies_direct_normal_lux(ies, alpha, dl);
-  // Why SPA's distance with a time: it is the instant's, where the day-of-year series is good to
-  // 3e-4 AU.
-  const double diameter = o.sun_diameter_deg ? *o.sun_diameter_deg * kDeg
-                          : when ? sun_angular_diameter_rad(when->position.earth_sun_distance_au)
-                          : doy  ? sun_angular_diameter_rad(earth_sun_distance_au(*doy))
-                                 : sun_angular_diameter_rad();
-  if (!(diameter > 0.0 && diameter < 20.0 * kDeg)) throw UsageError("--sun-diameter-deg must be within 0…20");
-  spec.sun_angular_radius_rad = diameter / 2.0;
-  spec.sun_direct_normal_lux = e_dn * o.defects.sun_scale;
-
-  int w = 0, h = 0;
-  const LayoutKind kind = parse_layout(o.layout);
-  default_size(kind, o.width, &w, &h);
-  check_output_size(w, h, "--width");
-  const Layout layout(kind, w, h);
-  Image img;
-  const SkyTruth t = render_sky(layout, spec, &img);
-  img.meta.orientation_deg = orientation;
-  // The place and time go into the file (OpenEXR / Radiance capture attributes), for the tools
-  // that read them back (capture_time).
-  if (when && !set_capture_metadata(when->time, when->site.latitude_deg, when->site.longitude_deg,
-                                    o.elevation_m ? o.elevation_m : when->place.elevation_m, &img.meta))
-    cli::warn("no capture date written: its year is outside 0000…9999");
-  if (o.defects.any()) apply_defects(layout, o.defects, t.ground_luminance_nits / o.nits_per_unit, &img);
-  // Why after rendering: the pixel values are products of many options (illuminances, the sun's
-  // size, --nits-per-unit, --exposure-ev); what matters is that none left a float's range.
-  for (int ch = 0; ch < 3; ++ch)
-    for (std::size_t i = 0; i < img.pixel_count(); ++i)
-      if (!std::isfinite(img.plane(ch)[i]))
-        throw UsageError("these options make pixel values beyond a 32-bit float's range (3.4e38): lower "
-                         "--sun-illuminance, --sky-illuminance, --zenith-luminance or --exposure-ev, or raise "
-                         "--nits-per-unit or --sun-diameter-deg");
-  WriteOptions wo;
-  wo.half = !o.float_out;
-  wo.compression = o.compression;
-  for (const auto& n : write_image(out, img, wo)) cli::note(n);
-
-  LightsDocument doc;
-  doc.probe.file = o.output;
-  doc.probe.layout = std::string(layout_name(kind));
-  doc.probe.width = w;
-  doc.probe.height = h;
-  doc.probe.nits_per_unit = o.nits_per_unit;
-  doc.probe.nits_rule = "file-probe:nitsPerUnit";
-  doc.probe.orientation_deg = orientation;
-  if (e_dn > 0.0) {
-    Light sun_light;
-    sun_light.kind = "sun";
-    sun_light.direction = sun;
-    double unused = 0.0;
-    azimuth_elevation_deg(sun, &sun_light.azimuth_deg, &unused);  // wrapped into (−180°, 180°]
-    sun_light.elevation_deg = sun_elevation_deg;
-    sun_light.illuminance_lux = e_dn;
-    const auto wts = luminance_weights(Chromaticities{});
-    const double y = wts[0] * spec.sun_rgb[0] + wts[1] * spec.sun_rgb[1] + wts[2] * spec.sun_rgb[2];
-    for (int k = 0; k < 3; ++k) sun_light.rgb_irradiance[k] = e_dn / o.nits_per_unit * spec.sun_rgb[k] / y;
-    sun_light.solid_angle_sr = t.sun_solid_angle_sr;
-    sun_light.angular_radius_deg = diameter / 2.0 / kDeg;
-    sun_light.pixels = t.sun_pixels;
-    sun_light.peak_nits = e_dn / t.sun_solid_angle_sr;
-    doc.lights.push_back(sun_light);
-  }
-  doc.sky_horizontal_lux = t.sky_horizontal_lux;
-  json truth;
-  truth["model"] = spec.sky.name();
-  truth["scale_rule"] = scale_rule;
-  truth["daylight"] = ies_name;
-  truth["daylight_rule"] = daylight_rule;
-  truth["sun_rule"] = o.no_sun              ? std::string("--no-sun")
-                      : o.sun_illuminance ? std::string("--sun-illuminance")
-                      : e_dn > 0.0        ? "IES RP-21 " + ies_name + " direct normal illuminance"
-                                          : "none: RP-21's " + ies_name + " sky has no direct sun";
-  truth["zenith_luminance_nits"] = spec.zenith_luminance_nits;
-  truth["horizontal_factor_sr"] = t.horizontal_factor_sr;
-  truth["sky_horizontal_lux"] = t.sky_horizontal_lux;
-  truth["sun_direct_normal_lux"] = e_dn;
-  truth["sun_horizontal_lux"] = e_dn * sun.y;
-  truth["sun_elevation_deg"] = sun_elevation_deg;
-  truth["sun_compass_azimuth_deg"] = sun_azimuth_deg;
-  if (doy) truth["day_of_year"] = *doy;
-  if (when) {
-    const json extra = place_and_time_json(*when, *o.time);  // named: items() refers to it
-    for (const auto& [key, value] : extra.items()) truth[key] = value;
-  }
-  truth["ground_albedo"] = o.ground_albedo;
-  truth["ground_luminance_nits"] = t.ground_luminance_nits;
-  truth["downward_illuminance_lux"] = t.ground_luminance_nits * 3.14159265358979323846;
-  json d;
-  d["sun_scale"] = o.defects.sun_scale;
-  d["exposure_ev"] = o.defects.exposure_ev;
-  d["noise_sigma"] = o.defects.noise_sigma;
-  d["clip_max"] = o.defects.clip_max;
-  d["buildings_deg"] = o.defects.buildings_deg;
-  d["trees_fraction"] = o.defects.trees_fraction;
-  d["seed"] = o.defects.seed;
-  d["half_float"] = !o.float_out;
-  truth["defects"] = d;
-  doc.extra["truth"] = truth;
-  doc.append_history("probe-sky", cli::command_line());
-  if (truth_out) write_lights(*truth_out, doc);
-  outputs.commit();
-
-  if (c.json) {
-    json j = truth;
-    j["output"] = o.output;
-    j["layout"] = doc.probe.layout;
-    j["width"] = w;
-    j["height"] = h;
-    std::cout << json_text(j) << "\n";
-  } else {
-    std::cout << o.output << ": " << spec.sky.name() << " sky, sun at " << sun_elevation_deg << " deg elevation, "
-              << sun_azimuth_deg << " deg azimuth; " << layout_name(kind) << " " << w << "x" << h << "\n";
-    if (when)
-      std::cout << "  " << place_label(when->place) << " (" << cli::fixed(when->site.latitude_deg, 5) << ", "
-                << cli::fixed(when->site.longitude_deg, 5) << ") at " << format_iso8601(when->time.utc)
-                << (when->time.abbreviation.empty() ? "" : " (" + when->time.abbreviation + ")")
-                << ": NREL SPA apparent position\n";
-    std::cout
-              << "  sky " << t.sky_horizontal_lux << " lx horizontal (L_z " << spec.zenith_luminance_nits
-              << " cd/m2), sun " << e_dn << " lx normal, " << e_dn * sun.y << " lx horizontal\n";
-  }
+int run(Options& o) {
+  cli::set_verbosity(o.common.quiet, o.common.verbose);
+  o.job.command_line = cli::command_line();
+  const SkyResult r = run_sky(o.job, cli::diagnostics());
+  if (o.common.json) std::cout << json_text(r.json) << "\n";
+  else std::cout << r.text;
   return kExitOk;
 }
 
@@ -312,19 +35,19 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{"Render a standard sky model with a sun disk of exact energy, a ground and optional capture "
                "defects into a probe, with its ground truth.", "probe-sky"};
-  app.add_option("-o,--output", o.output, "Output probe (.exr, .hdr, .pfm, .tif)")->required();
-  app.add_option("--truth", o.truth, "Write the ground truth as a lights document (JSON)");
-  app.add_option("--model", o.model, "Sky model: " + sky_spec_names())->capture_default_str();
-  auto* se = app.add_option("--sun-elevation", o.sun_elevation_deg, "Solar elevation (degrees), or give --place and --time");
-  auto* sa = app.add_option("--sun-azimuth", o.sun_azimuth_deg,
+  app.add_option("-o,--output", o.job.output, "Output probe (.exr, .hdr, .pfm, .tif)")->required();
+  app.add_option("--truth", o.job.truth, "Write the ground truth as a lights document (JSON)");
+  app.add_option("--model", o.job.model, "Sky model: " + sky_spec_names())->capture_default_str();
+  auto* se = app.add_option("--sun-elevation", o.job.sun_elevation_deg, "Solar elevation (degrees), or give --place and --time");
+  auto* sa = app.add_option("--sun-azimuth", o.job.sun_azimuth_deg,
                             "Solar compass azimuth (degrees clockwise from north; default 180)");
-  auto* pl = app.add_option("--place", o.place, "Where: a gazetteer place name or coordinates in any notation");
-  auto* la = app.add_option("--lat", o.lat, "Latitude (degrees north, decimal or DMS), with --lon");
-  auto* lo = app.add_option("--lon", o.lon, "Longitude (degrees east, decimal or DMS), with --lat");
-  app.add_option("--elevation-m", o.elevation_m, "Observer's elevation above sea level (m; default 0)");
-  auto* ti = app.add_option("--time", o.time,
+  auto* pl = app.add_option("--place", o.job.place, "Where: a gazetteer place name or coordinates in any notation");
+  auto* la = app.add_option("--lat", o.job.lat, "Latitude (degrees north, decimal or DMS), with --lon");
+  auto* lo = app.add_option("--lon", o.job.lon, "Longitude (degrees east, decimal or DMS), with --lat");
+  app.add_option("--elevation-m", o.job.elevation_m, "Observer's elevation above sea level (m; default 0)");
+  auto* ti = app.add_option("--time", o.job.time,
                             "When: ISO 8601 with Z or an offset, or local time in --tz or the place's zone");
-  app.add_option("--tz", o.tz, "IANA time zone of a local --time (default: the place's)");
+  app.add_option("--tz", o.job.tz, "IANA time zone of a local --time (default: the place's)");
   la->needs(lo);
   lo->needs(la);
   pl->excludes(la)->excludes(lo);
@@ -332,46 +55,46 @@ int main(int argc, char** argv) {
     se->excludes(by_time);
     sa->excludes(by_time);
   }
-  auto* zl = app.add_option("--zenith-luminance", o.zenith_luminance, "Sky scale: zenith luminance (cd/m²)");
-  auto* si = app.add_option("--sky-illuminance", o.sky_illuminance, "Sky scale: horizontal sky illuminance (lx)");
+  auto* zl = app.add_option("--zenith-luminance", o.job.zenith_luminance, "Sky scale: zenith luminance (cd/m²)");
+  auto* si = app.add_option("--sky-illuminance", o.job.sky_illuminance, "Sky scale: horizontal sky illuminance (lx)");
   zl->excludes(si);
-  app.add_option("--ies-sky", o.ies_sky,
+  app.add_option("--ies-sky", o.job.ies_sky,
                  "IES RP-21 condition for the default scales: clear, partly-cloudy or overcast (default: the model's type)")
       ->check(CLI::IsMember({"clear", "partly-cloudy", "overcast"}));
-  auto* su = app.add_option("--sun-illuminance", o.sun_illuminance, "Direct normal illuminance of the sun (lx)");
-  app.add_flag("--no-sun", o.no_sun, "No sun disk")->excludes(su);
-  auto* sd = app.add_option("--sun-diameter-deg", o.sun_diameter_deg, "Angular diameter of the sun (default 0.533)");
-  app.add_option("--day-of-year", o.day_of_year, "Day of year (1-366): the sun's size and E_xt from the Earth-Sun distance")
+  auto* su = app.add_option("--sun-illuminance", o.job.sun_illuminance, "Direct normal illuminance of the sun (lx)");
+  app.add_flag("--no-sun", o.job.no_sun, "No sun disk")->excludes(su);
+  auto* sd = app.add_option("--sun-diameter-deg", o.job.sun_diameter_deg, "Angular diameter of the sun (default 0.533)");
+  app.add_option("--day-of-year", o.job.day_of_year, "Day of year (1-366): the sun's size and E_xt from the Earth-Sun distance")
       ->check(CLI::Range(1, 366))
       ->excludes(sd)
       ->excludes(ti);
-  app.add_option("--ground-albedo", o.ground_albedo, "Lambertian ground albedo, lit by sun and sky")
+  app.add_option("--ground-albedo", o.job.ground_albedo, "Lambertian ground albedo, lit by sun and sky")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  app.add_option("--to", o.layout, "Output layout")->capture_default_str();
-  app.add_option("--width", o.width, "Width of the equivalent lat-long map (cube faces W/4, balls W/2)")
+  app.add_option("--to", o.job.layout, "Output layout")->capture_default_str();
+  app.add_option("--width", o.job.width, "Width of the equivalent lat-long map (cube faces W/4, balls W/2)")
       ->check(CLI::Range(8, 65536))
       ->capture_default_str();
-  app.add_option("--nits-per-unit", o.nits_per_unit, "cd/m² per unit of pixel value (written as probe:nitsPerUnit)")
+  app.add_option("--nits-per-unit", o.job.nits_per_unit, "cd/m² per unit of pixel value (written as probe:nitsPerUnit)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_flag("--float", o.float_out, "EXR: 32-bit float channels (default half: the storage defect)");
-  app.add_option("--compression", o.compression, "EXR compression")->capture_default_str();
-  app.add_option("--sun-scale", o.defects.sun_scale, "Defect: the sun's energy times this (under-exposure)")
+  app.add_flag("--float", o.job.float_out, "EXR: 32-bit float channels (default half: the storage defect)");
+  app.add_option("--compression", o.job.compression, "EXR compression")->capture_default_str();
+  app.add_option("--sun-scale", o.job.defects.sun_scale, "Defect: the sun's energy times this (under-exposure)")
       ->capture_default_str();
-  app.add_option("--exposure-ev", o.defects.exposure_ev, "Defect: the whole map times 2^EV")->capture_default_str();
-  app.add_option("--noise", o.defects.noise_sigma, "Defect: relative Gaussian sensor noise per channel")
+  app.add_option("--exposure-ev", o.job.defects.exposure_ev, "Defect: the whole map times 2^EV")->capture_default_str();
+  app.add_option("--noise", o.job.defects.noise_sigma, "Defect: relative Gaussian sensor noise per channel")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--clip", o.defects.clip_max, "Defect: clip channels at this pixel value (camera maximum)")
+  app.add_option("--clip", o.job.defects.clip_max, "Defect: clip channels at this pixel value (camera maximum)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--buildings-deg", o.defects.buildings_deg, "Defect: a skyline of buildings up to this elevation")
+  app.add_option("--buildings-deg", o.job.defects.buildings_deg, "Defect: a skyline of buildings up to this elevation")
       ->check(CLI::Range(0.0, 89.0));
-  app.add_option("--trees", o.defects.trees_fraction, "Defect: foliage hiding about this fraction of the low sky")
+  app.add_option("--trees", o.job.defects.trees_fraction, "Defect: foliage hiding about this fraction of the low sky")
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--seed", o.defects.seed, "Seed of the noise, skyline and foliage")->capture_default_str();
+  app.add_option("--seed", o.job.defects.seed, "Seed of the noise, skyline and foliage")->capture_default_str();
   cli::add_report_options(app, o.common);
-  app.add_option("--orientation", o.common.orientation_deg,
+  app.add_option("--orientation", o.job.orientation_deg,
                  "Compass azimuth the map centre faces (default 0: north)");
-  cli::add_threads_option(app, o.common.threads);
-  return cli::run(app, argc, argv, [&] { return run_sky(o); });
+  cli::add_threads_option(app, o.job.threads);
+  return cli::run(app, argc, argv, [&] { return run(o); });
 }
