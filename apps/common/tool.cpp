@@ -63,33 +63,6 @@ ReadOptions CommonOptions::read_options() const {
   return r;
 }
 
-Layout CommonOptions::resolve_layout(const std::string& path, int width, int height,
-                                     const std::optional<std::string>& attribute) const {
-  std::optional<LayoutKind> kind;
-  if (layout) {
-    kind = parse_layout(*layout);
-  } else {
-    kind = detect_layout(width, height, attribute);
-    if (!kind)
-      throw DataError(path, "cannot tell the layout of a " + std::to_string(width) + "x" +
-                                std::to_string(height) + " image; give --layout");
-  }
-  try {
-    return Layout(*kind, width, height);
-  } catch (const DataError& e) {
-    throw DataError(path, e.what());
-  }
-}
-
-double CommonOptions::resolve_orientation(const ImageMeta& meta) const {
-  if (orientation_deg) {
-    if (!std::isfinite(*orientation_deg)) throw UsageError("--orientation must be a finite number of degrees");
-    return *orientation_deg;
-  }
-  if (meta.orientation_deg) return *meta.orientation_deg;
-  return 0.0;
-}
-
 bool CommonOptions::show_progress() const {
   if (no_progress) return false;
   return progress || ::isatty(STDERR_FILENO);
@@ -234,7 +207,7 @@ int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int(
     app.exit(e);
     return kExitOk;
   } catch (const CLI::ParseError& e) {
-    // Why: CLI11 returns its own codes (105, 106, ...); scripts only know sysexits (build notes §2.5).
+    // Why: CLI11 returns its own codes (105, 106, ...); scripts only know sysexits(3)'s.
     std::cerr << app.get_name() << ": error: " << e.what() << "\n"
               << "Run with --help for more information.\n";
     return kExitUsage;
@@ -269,16 +242,6 @@ const Diagnostics& diagnostics() {
   return d;
 }
 
-void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta) {
-  probe::report_census(path, c, meta, diagnostics());
-}
-
 std::ostream& report_stream(bool stdout_taken) { return stdout_taken ? std::cerr : std::cout; }
-
-std::string num(double v, int precision) { return format_sig(v, precision); }
-
-double round6(double v) { return round_sig6(v); }
-
-std::string fixed(double v, int decimals) { return format_fixed(v, decimals); }
 
 }  // namespace probe::cli

@@ -37,12 +37,6 @@ struct CommonOptions {
   // What the options say about the input probe, for open_probe().
   ProbeOptions probe_options(LightsFrom lights_from = LightsFrom::kNone,
                              const std::optional<std::string>& lights_file = std::nullopt) const;
-  // The layout for an image: --layout if given (checked against the size), else the file's
-  // attribute or its aspect ratio. Throws DataError naming the file when undecidable.
-  Layout resolve_layout(const std::string& path, int width, int height,
-                        const std::optional<std::string>& attribute) const;
-  // --orientation, else the file's probe:orientation, else 0.
-  double resolve_orientation(const ImageMeta& meta) const;
   // Progress bars: only on a terminal unless forced.
   bool show_progress() const;
 };
@@ -64,7 +58,7 @@ enum class ProbeInput { kWithOrientation, kWithoutOrientation };
 void add_probe_input_options(CLI::App& app, CommonOptions& o, bool photometry,
                              ProbeInput orientation = ProbeInput::kWithOrientation);
 
-// Parses argv and runs body; returns the exit status (DESIGN §6). Never lets an exception out.
+// Parses argv and runs body; returns the exit status (docs/conventions.md, "Exit status"). Never lets an exception out.
 // Every floating-point option refuses NaN and infinities, and every unsigned one a minus sign
 // (CLI11 accepts both), with a usage error (64). Standard output is flushed at the end: a write
 // that failed (a full disk, a closed pipe) makes the status 74, even after --help.
@@ -82,17 +76,7 @@ void info(const std::string& message);   // shown unless -q
 // The library's diagnostics sink, wired to warn, note and info.
 const Diagnostics& diagnostics();
 
-// Reports the pixel checks of a finished read (negatives set to 0, NaN set to 0) as warnings.
-void report_census(const std::string& path, const PixelCensus& c, const ImageMeta& meta);
-
 // Where a report goes: standard output, or standard error when an output took standard output.
 std::ostream& report_stream(bool stdout_taken);
-
-// Numbers in reports (probe/core/number_format.h): v with `precision` significant digits (%g), and v rounded
-// to 6 significant digits so that JSON stays readable and golden-testable (build notes §2.6).
-std::string num(double v, int precision = 4);
-double round6(double v);
-// v with `decimals` decimals (%f), never "-0.000".
-std::string fixed(double v, int decimals);
 
 }  // namespace probe::cli
