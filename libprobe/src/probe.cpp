@@ -90,7 +90,7 @@ Probe open_probe(const std::string& path, const ProbeOptions& o) {
 }
 
 void read_probe(Probe* p, const StripFn& also) {
-  if (!p->stream) throw std::logic_error("read_probe: \"" + p->path + "\" was read already");
+  if (p->read) throw std::logic_error("read_probe: \"" + p->path + "\" was read already");
   Image img = Image::uninitialized(p->stream->width(), p->stream->height());
   img.meta = p->meta;
   const std::size_t w = static_cast<std::size_t>(p->stream->width());
@@ -102,6 +102,7 @@ void read_probe(Probe* p, const StripFn& also) {
     if (also) also(y0, n, r, g, b);
   });
   p->image = std::move(img);
+  p->read = true;
 }
 
 void settle_nits(Probe* p, const ProbeOptions& o, double horizontal_units, const Diagnostics& diag) {

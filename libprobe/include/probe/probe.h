@@ -60,8 +60,11 @@ struct Probe {
   std::string orientation_from;         // "option", "file", "lights", "default"
   std::optional<LightsDocument> lights;
   std::string lights_name;              // the document's name in messages: its path, or "MAP (probe:lights)"
-  std::unique_ptr<CheckedSource> stream;  // open until read_probe() or the caller's own pass
+  // The open image: its rows are read once, by read_probe() or the caller's own pass; it stays
+  // open for its census (the pixel checks of that read).
+  std::unique_ptr<CheckedSource> stream;
   Image image;                          // the pixels, once read whole
+  bool read = false;                    // read_probe() has run
 
   double nits_per_unit() const { return nits.nits_per_unit; }
   int width() const { return layout->width(); }
@@ -73,8 +76,8 @@ struct Probe {
 // settle_nits(): --calibrate-lux needs a pass over the pixels.
 Probe open_probe(const std::string& path, const ProbeOptions& options);
 
-// Reads the whole image into probe->image (closing the stream); each strip is also handed to
-// `also`, if given, as it arrives (one pass for the reading and an analysis).
+// Reads the whole image into probe->image; each strip is also handed to `also`, if given, as it
+// arrives (one pass for the reading and an analysis). A second call is a logic error.
 using StripFn = std::function<void(int y0, int n, const float* r, const float* g, const float* b)>;
 void read_probe(Probe* probe, const StripFn& also = {});
 
