@@ -3,6 +3,7 @@
 
 #include "probe/sky/atmosphere.h"
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "probe/core/number_format.h"
 
 #include <cmath>
@@ -96,7 +97,7 @@ ParsedTime time_from_sun(const CaptureOptions& o, const CaptureContext& c, const
     throw DataError(input, "the sun never reaches the extracted sun's elevation " + format_fixed(map_el, 2) + " degrees in " +
                                place_label(c.place) + " on " + *o.date + ": wrong place, date or a tilted probe");
   std::optional<double> expected;
-  if (orientation) expected = std::fmod(map_az + *orientation + 720.0, 360.0);
+  if (orientation) expected = compass_azimuth_deg(map_az, *orientation);
   const int pick = choose_crossing(crossings, expected, o.morning);
   if (pick < 0) {
     std::string list;

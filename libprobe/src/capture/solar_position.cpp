@@ -5,6 +5,7 @@
 #include "probe/capture/solar_position.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "capture/spa_steps.h"
 
 #include <cmath>
@@ -25,21 +26,11 @@ struct NutationTerm {
 };
 #include "capture/spa_terms.inc"
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kJ2000 = 2451545.0;           // JD of 2000-01-01T12:00 TT
 constexpr double kSunRadiusKm = 695700.0;      // IAU 2015 nominal solar radius (sky-and-sun.md §11)
 constexpr double kAuKm = 149597870.7;          // IAU 2012 astronomical unit
 constexpr double kEarthRadiusM = 6378140.0;    // SPA's equatorial radius (eq. 35–36)
 constexpr double kEarthFlattening = 0.99664719;  // SPA's b/a (eq. 34, 36)
-
-double rad(double deg) { return deg * (kPi / 180.0); }
-double deg(double rad) { return rad * (180.0 / kPi); }
-
-// "Limit to the range 0–360°" of the paper (eq. 13 note and after).
-double limit_degrees(double x) {
-  const double r = std::fmod(x, 360.0);
-  return r < 0.0 ? r + 360.0 : r;
-}
 
 // One series of eq. 9: Σ A cos(B + C·JME).
 template <std::size_t N>
@@ -72,11 +63,11 @@ double earth_heliocentric_longitude(double jme) {
       jme * (series(kL1, jme) +
              jme * (series(kL2, jme) +
                     jme * (series(kL3, jme) + jme * (series(kL4, jme) + jme * series(kL5, jme)))));
-  return limit_degrees(deg(sum / 1e8));
+  return wrap_deg_360(rad_to_deg(sum / 1e8));
 }
 
 double earth_heliocentric_latitude(double jme) {
-  return deg((series(kB0, jme) + jme * series(kB1, jme)) / 1e8);
+  return rad_to_deg((series(kB0, jme) + jme * series(kB1, jme)) / 1e8);
 }
 
 double earth_radius_vector(double jme) {
@@ -89,7 +80,7 @@ double earth_radius_vector(double jme) {
 
 // 3.3 The sun seen from the Earth's centre is opposite the Earth seen from the sun.
 
-double geocentric_longitude(double l) { return limit_degrees(l + 180.0); }
+double geocentric_longitude(double l) { return wrap_deg_360(l + 180.0); }
 double geocentric_latitude(double b) { return -b; }
 
 // 3.4 ---------------------------------------------------------------------------------------
@@ -110,8 +101,8 @@ Nutation nutation(double jce, const NutationArguments& x) {
   for (const NutationTerm& term : kNutation) {
     double arg = 0.0;  // Σ Xj·Yij
     for (int j = 0; j < 5; ++j) arg += x.x[j] * term.y[j];
-    dpsi += (term.a + term.b * jce) * std::sin(rad(arg));  // eq. 20
-    deps += (term.c + term.d * jce) * std::cos(rad(arg));  // eq. 21
+    dpsi += (term.a + term.b * jce) * std::sin(deg_to_rad(arg));  // eq. 20
+    deps += (term.c + term.d * jce) * std::cos(deg_to_rad(arg));  // eq. 21
   }
   // The table is in units of 0.0001″; 36 000 000 of them make a degree (eq. 22–23).
   return {dpsi / 36000000.0, deps / 36000000.0};
@@ -141,29 +132,29 @@ double apparent_sun_longitude(double theta, double delta_psi, double delta_tau) 
 // 3.8 ---------------------------------------------------------------------------------------
 
 double mean_sidereal_time(double jd, double jc) {
-  return limit_degrees(280.46061837 + 360.98564736629 * (jd - kJ2000) + 0.000387933 * jc * jc -
+  return wrap_deg_360(280.46061837 + 360.98564736629 * (jd - kJ2000) + 0.000387933 * jc * jc -
                        jc * jc * jc / 38710000.0);
 }
 
 double apparent_sidereal_time(double nu0, double delta_psi, double eps) {
-  return nu0 + delta_psi * std::cos(rad(eps));  // the equation of the equinoxes
+  return nu0 + delta_psi * std::cos(deg_to_rad(eps));  // the equation of the equinoxes
 }
 
 // 3.9–3.11 ----------------------------------------------------------------------------------
 
 double geocentric_right_ascension(double lambda, double eps, double beta) {
-  const double l = rad(lambda), e = rad(eps), b = rad(beta);
-  return limit_degrees(
-      deg(std::atan2(std::sin(l) * std::cos(e) - std::tan(b) * std::sin(e), std::cos(l))));
+  const double l = deg_to_rad(lambda), e = deg_to_rad(eps), b = deg_to_rad(beta);
+  return wrap_deg_360(
+      rad_to_deg(std::atan2(std::sin(l) * std::cos(e) - std::tan(b) * std::sin(e), std::cos(l))));
 }
 
 double geocentric_declination(double lambda, double eps, double beta) {
-  const double l = rad(lambda), e = rad(eps), b = rad(beta);
-  return deg(std::asin(std::sin(b) * std::cos(e) + std::cos(b) * std::sin(e) * std::sin(l)));
+  const double l = deg_to_rad(lambda), e = deg_to_rad(eps), b = deg_to_rad(beta);
+  return rad_to_deg(std::asin(std::sin(b) * std::cos(e) + std::cos(b) * std::sin(e) * std::sin(l)));
 }
 
 double observer_hour_angle(double nu, double longitude, double alpha) {
-  return limit_degrees(nu + longitude - alpha);
+  return wrap_deg_360(nu + longitude - alpha);
 }
 
 // 3.12–3.13 ---------------------------------------------------------------------------------
@@ -171,24 +162,24 @@ double observer_hour_angle(double nu, double longitude, double alpha) {
 double equatorial_horizontal_parallax(double r_au) { return 8.794 / (3600.0 * r_au); }
 
 ObserverTerms observer_terms(double latitude, double elevation_m) {
-  const double phi = rad(latitude);
+  const double phi = deg_to_rad(latitude);
   const double u = std::atan(kEarthFlattening * std::tan(phi));  // eq. 34
   return {std::cos(u) + elevation_m / kEarthRadiusM * std::cos(phi),
           kEarthFlattening * std::sin(u) + elevation_m / kEarthRadiusM * std::sin(phi)};
 }
 
 double parallax_in_right_ascension(double x, double xi, double h, double delta) {
-  const double sxi = std::sin(rad(xi)), hr = rad(h);
-  return deg(std::atan2(-x * sxi * std::sin(hr), std::cos(rad(delta)) - x * sxi * std::cos(hr)));
+  const double sxi = std::sin(deg_to_rad(xi)), hr = deg_to_rad(h);
+  return rad_to_deg(std::atan2(-x * sxi * std::sin(hr), std::cos(deg_to_rad(delta)) - x * sxi * std::cos(hr)));
 }
 
 double topocentric_right_ascension(double alpha, double delta_alpha) { return alpha + delta_alpha; }
 
 double topocentric_declination(double delta, double x, double y, double xi, double delta_alpha,
                                double h) {
-  const double sxi = std::sin(rad(xi)), d = rad(delta);
-  return deg(std::atan2((std::sin(d) - y * sxi) * std::cos(rad(delta_alpha)),
-                        std::cos(d) - x * sxi * std::cos(rad(h))));
+  const double sxi = std::sin(deg_to_rad(xi)), d = deg_to_rad(delta);
+  return rad_to_deg(std::atan2((std::sin(d) - y * sxi) * std::cos(deg_to_rad(delta_alpha)),
+                        std::cos(d) - x * sxi * std::cos(deg_to_rad(h))));
 }
 
 double topocentric_hour_angle(double h, double delta_alpha) { return h - delta_alpha; }
@@ -196,9 +187,9 @@ double topocentric_hour_angle(double h, double delta_alpha) { return h - delta_a
 // 3.14 --------------------------------------------------------------------------------------
 
 double topocentric_elevation_no_refraction(double latitude, double delta_prime, double h_prime) {
-  const double phi = rad(latitude), d = rad(delta_prime);
-  return deg(std::asin(std::sin(phi) * std::sin(d) +
-                       std::cos(phi) * std::cos(d) * std::cos(rad(h_prime))));
+  const double phi = deg_to_rad(latitude), d = deg_to_rad(delta_prime);
+  return rad_to_deg(std::asin(std::sin(phi) * std::sin(d) +
+                       std::cos(phi) * std::cos(d) * std::cos(deg_to_rad(h_prime))));
 }
 
 double refraction_correction(double pressure_hpa, double temperature_c, double e0,
@@ -207,30 +198,30 @@ double refraction_correction(double pressure_hpa, double temperature_c, double e
   // horizon; SPA stops refracting once the upper limb is below the refracted horizon.
   if (e0 < -(kSunRadiusDeg + atmos_refract)) return 0.0;
   return (pressure_hpa / 1010.0) * (283.0 / (273.0 + temperature_c)) * 1.02 /
-         (60.0 * std::tan(rad(e0 + 10.3 / (e0 + 5.11))));
+         (60.0 * std::tan(deg_to_rad(e0 + 10.3 / (e0 + 5.11))));
 }
 
 // 3.15 --------------------------------------------------------------------------------------
 
 double topocentric_astronomers_azimuth(double h_prime, double delta_prime, double latitude) {
-  const double h = rad(h_prime), phi = rad(latitude);
-  return limit_degrees(deg(std::atan2(
-      std::sin(h), std::cos(h) * std::sin(phi) - std::tan(rad(delta_prime)) * std::cos(phi))));
+  const double h = deg_to_rad(h_prime), phi = deg_to_rad(latitude);
+  return wrap_deg_360(rad_to_deg(std::atan2(
+      std::sin(h), std::cos(h) * std::sin(phi) - std::tan(deg_to_rad(delta_prime)) * std::cos(phi))));
 }
 
-double topocentric_azimuth(double gamma) { return limit_degrees(gamma + 180.0); }
+double topocentric_azimuth(double gamma) { return wrap_deg_360(gamma + 180.0); }
 
 // A.1 ---------------------------------------------------------------------------------------
 
 double sun_mean_longitude(double jme) {
   const double t = jme, t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
-  return limit_degrees(280.4664567 + 360007.6982779 * t + 0.03032028 * t2 + t3 / 49931.0 -
+  return wrap_deg_360(280.4664567 + 360007.6982779 * t + 0.03032028 * t2 + t3 / 49931.0 -
                        t4 / 15300.0 - t5 / 2000000.0);
 }
 
 double equation_of_time_min(double m, double alpha, double delta_psi, double eps) {
   // E in degrees, then 4 minutes of time per degree, brought into ±20 minutes.
-  double e = 4.0 * limit_degrees(m - 0.0057183 - alpha + delta_psi * std::cos(rad(eps)));
+  double e = 4.0 * wrap_deg_360(m - 0.0057183 - alpha + delta_psi * std::cos(deg_to_rad(eps)));
   if (e > 20.0) e -= 1440.0;
   if (e < -20.0) e += 1440.0;
   return e;
@@ -285,12 +276,12 @@ SolarPosition position_at(double jd_ut1, double delta_t_s, const Site& site,
   p.true_azimuth_deg = azimuth;
   p.refraction_deg = de;
   p.declination_deg = delta_prime;
-  p.hour_angle_deg = wrap180(h_prime);
+  p.hour_angle_deg = wrap_deg_180(h_prime);
   p.equation_of_time_min =
       equation_of_time_min(sun_mean_longitude(g.jme), g.alpha, g.nut.longitude, g.eps);
   p.earth_sun_distance_au = g.r;
   // Geocentric distance: the observer's offset changes the radius by < 1e-5°.
-  p.angular_radius_deg = deg(std::asin(kSunRadiusKm / (g.r * kAuKm)));
+  p.angular_radius_deg = rad_to_deg(std::asin(kSunRadiusKm / (g.r * kAuKm)));
   p.julian_day_ut1 = jd_ut1;
   p.delta_t_s = delta_t_s;
   return p;

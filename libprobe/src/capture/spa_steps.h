@@ -4,6 +4,8 @@
 // value against the paper's worked example. Angles are degrees unless a name says otherwise.
 #pragma once
 
+#include "probe/core/math.h"
+
 #include "probe/capture/solar_position.h"
 
 #include <cmath>
@@ -117,11 +119,5 @@ void check_site(const Site& site);
 double delta_t_for(double jd_utc, const TimeScales& scales);
 // The UTC instant must be in the SPA's years −2000…6000 as well as valid (check_instant).
 void check_spa_instant(const UtcInstant& t, const char* what);
-
-// An angle in degrees wrapped to (−180, 180].
-inline double wrap180(double x) {
-  const double r = std::remainder(x, 360.0);
-  return r <= -180.0 ? r + 360.0 : r;
-}
 
 }  // namespace probe::spa

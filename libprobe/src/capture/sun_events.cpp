@@ -3,6 +3,7 @@
 // orientation from where its sun is.
 #include "probe/core/error.h"
 #include "probe/capture/solar_position.h"
+#include "probe/core/math.h"
 #include "capture/spa_steps.h"
 
 #include <algorithm>
@@ -12,12 +13,6 @@
 
 namespace probe {
 namespace {
-
-using spa::wrap180;
-
-constexpr double kPi = 3.14159265358979323846;
-double rad(double deg) { return deg * (kPi / 180.0); }
-double deg(double rad) { return rad * (180.0 / kPi); }
 
 double limit_zero2one(double x) { return x - std::floor(x); }
 
@@ -112,7 +107,7 @@ SunDay sun_day(const UtcInstant& day, const Site& site, const TimeScales& scales
   }
   const double jd0 = julian_day(UtcInstant{day.year, day.month, day.day, 0, 0, 0.0});
   const double delta_t = spa::delta_t_for(jd0 + 0.5, scales);
-  const double phi = rad(site.latitude_deg);
+  const double phi = deg_to_rad(site.latitude_deg);
   const double sigma = site.longitude_deg;
 
   // A.2 steps 1–2: ν at 0 UT, and α, δ at 0 TT of the day before, the day and the day after,
@@ -127,20 +122,20 @@ SunDay sun_day(const UtcInstant& day, const Site& site, const TimeScales& scales
   // Step 4: the hour angle at which the sun's centre is at h0′ (upper limb on the refracted
   // horizon). No solution: the sun stays above (polar day) or below (polar night) all day.
   const double h0_prime = -(spa::kSunRadiusDeg + atmos_refract_deg);
-  const double cos_h0 = (std::sin(rad(h0_prime)) - std::sin(phi) * std::sin(rad(today.delta))) /
-                        (std::cos(phi) * std::cos(rad(today.delta)));
+  const double cos_h0 = (std::sin(deg_to_rad(h0_prime)) - std::sin(phi) * std::sin(deg_to_rad(today.delta))) /
+                        (std::cos(phi) * std::cos(deg_to_rad(today.delta)));
   const bool has_events = std::abs(cos_h0) <= 1.0;
-  const double h0 = has_events ? deg(std::acos(cos_h0)) : 0.0;
+  const double h0 = has_events ? rad_to_deg(std::acos(cos_h0)) : 0.0;
 
   // Steps 5–6: transit, sunrise, sunset fractions, limited to [0, 1).
   const double m[3] = {limit_zero2one(m0), limit_zero2one(m0 - h0 / 360.0),
                        limit_zero2one(m0 + h0 / 360.0)};
 
-  // Step 9's interpolation differences. Why wrap180: the paper limits a and b "to 0–1" when
+  // Step 9's interpolation differences. Why wrap_deg_180: the paper limits a and b "to 0–1" when
   // α passes 360°, which leaves a one-degree error there (four minutes on the day's events
   // around the March equinox); the true daily change of α is about +1°.
-  const double a_alpha = wrap180(today.alpha - before.alpha);
-  const double b_alpha = wrap180(after.alpha - today.alpha);
+  const double a_alpha = wrap_deg_180(today.alpha - before.alpha);
+  const double b_alpha = wrap_deg_180(after.alpha - today.alpha);
   const double a_delta = today.delta - before.delta;
   const double b_delta = after.delta - today.delta;
   auto interpolate = [](double y0, double a, double b, double n) {
@@ -153,16 +148,16 @@ SunDay sun_day(const UtcInstant& day, const Site& site, const TimeScales& scales
     const double n = m[i] + delta_t / 86400.0;             // step 8
     const double alpha_i = interpolate(today.alpha, a_alpha, b_alpha, n);  // step 9
     delta_prime[i] = interpolate(today.delta, a_delta, b_delta, n);
-    h_prime[i] = wrap180(nu_i + sigma - alpha_i);          // step 10
-    h[i] = deg(std::asin(std::sin(phi) * std::sin(rad(delta_prime[i])) +
-                         std::cos(phi) * std::cos(rad(delta_prime[i])) *
-                             std::cos(rad(h_prime[i]))));  // step 11
+    h_prime[i] = wrap_deg_180(nu_i + sigma - alpha_i);          // step 10
+    h[i] = rad_to_deg(std::asin(std::sin(phi) * std::sin(deg_to_rad(delta_prime[i])) +
+                         std::cos(phi) * std::cos(deg_to_rad(delta_prime[i])) *
+                             std::cos(deg_to_rad(h_prime[i]))));  // step 11
   }
   // Steps 12–14: transit, sunrise and sunset with one correction each.
   const double transit = m[0] - h_prime[0] / 360.0;
   auto corrected = [&](int i) {
-    return m[i] + (h[i] - h0_prime) / (360.0 * std::cos(rad(delta_prime[i])) * std::cos(phi) *
-                                       std::sin(rad(h_prime[i])));
+    return m[i] + (h[i] - h0_prime) / (360.0 * std::cos(deg_to_rad(delta_prime[i])) * std::cos(phi) *
+                                       std::sin(deg_to_rad(h_prime[i])));
   };
 
   // The fractions are of the UT1 day; UTC = UT1 − (UT1 − UTC).
@@ -272,7 +267,7 @@ double orientation_from_sun(double map_azimuth_deg, double compass_azimuth_deg) 
     throw UsageError("sun azimuths for the orientation must be finite");
   }
   // DESIGN §3: compass azimuth = map azimuth + orientation.
-  return wrap180(compass_azimuth_deg - map_azimuth_deg);
+  return wrap_deg_180(compass_azimuth_deg - map_azimuth_deg);
 }
 
 }  // namespace probe

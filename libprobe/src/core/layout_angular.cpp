@@ -16,6 +16,7 @@
 // Checks: the whole disc gives Ω = 2 · 2π = 4π; the upper half disc gives up = (π/2)·2 = π
 // (its flat edge v = 0 carries no flux since F ∝ v).
 #include "core/layout_internal.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <array>
@@ -26,7 +27,6 @@ namespace probe::layout_detail {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxGaussOrder = 16;
 
 // Gauss–Legendre nodes and weights on [−1, 1], by Newton iteration on P_n.

@@ -8,6 +8,7 @@
 // before treating them as mirrorball/angular, or the panorama comes out mirrored (east ↔ west).
 // layout_test.cpp pins this with a ray-traced ball.
 #include "core/layout_internal.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +17,6 @@
 namespace probe::layout_detail {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Disc coordinates of pixel (i, j): [u0, u1] × [v0, v1]. Why: integer numerators make pixel
 // i and N−1−i exact mirrors (u → −u), so symmetric pixels get bit-identical weights.

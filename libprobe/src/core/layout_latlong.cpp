@@ -1,5 +1,6 @@
 // Lat-long (equirectangular) layout: W × H, W = 2H, row 0 at the zenith (DESIGN §3).
 #include "core/layout_internal.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +8,6 @@
 namespace probe::layout_detail {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 

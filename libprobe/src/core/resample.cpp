@@ -16,6 +16,7 @@
 #include "probe/core/resample.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <Imath/ImathVec.h>
 
@@ -35,7 +36,6 @@ namespace {
 using Vec2 = Imath::V2d;
 using Rgb = std::array<double, 3>;
 
-constexpr double kPi = 3.14159265358979323846;
 // Footprint edges closer to a lat-long's pole (or a disc's rim) than this many times their
 // length are followed as curves. Why: a footprint's edges are straight in the input image while
 // the true pixel edges curve. Shared edges keep the footprints tiling whatever the bend, but a

@@ -6,6 +6,7 @@
 #include "probe/core/limits.h"
 #include "probe/core/text_file.h"
 #include "probe/version.h"
+#include "probe/core/math.h"
 
 #include <cerrno>
 #include <cmath>
@@ -17,7 +18,6 @@ namespace probe {
 namespace {
 
 using json = nlohmann::ordered_json;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 // Why 1e20: the sun gives 1.3e5 lx at normal incidence; tools scale a light by ratios, divide it
 // by a pixel's solid angle (1e-8 sr at 16k) and by nits per unit, and write 32-bit floats (at
 // most 3.4e38): values above this bound make Inf pixels and null JSON, never a real light.
@@ -101,7 +101,7 @@ Light parse_light(const json& j, const std::string& where, const std::string& pa
       // Why 1°: two-decimal directions are off by up to ~0.5°; a real disagreement (a swapped
       // sign, compass azimuth given for map azimuth) is tens of degrees.
       const Vec3 d = direction_from_deg(l.azimuth_deg, l.elevation_deg);
-      if (d.dot(l.direction) < std::cos(1.0 * kDegToRad))
+      if (d.dot(l.direction) < std::cos(1.0 * kDeg))
         throw DataError(path, where + ".direction disagrees with azimuth_deg/elevation_deg");
     }
     l.azimuth_deg = az;
@@ -140,20 +140,20 @@ json light_json(const Light& l) {
 }  // namespace
 
 Vec3 direction_from_deg(double azimuth_deg, double elevation_deg) {
-  const double p = azimuth_deg * kDegToRad, e = elevation_deg * kDegToRad;
+  const double p = azimuth_deg * kDeg, e = elevation_deg * kDeg;
   return Vec3(std::sin(p) * std::cos(e), std::sin(e), -std::cos(p) * std::cos(e));
 }
 
 void azimuth_elevation_deg(const Vec3& d, double* azimuth_deg, double* elevation_deg) {
   const double h = std::hypot(d.x, d.z);
-  *elevation_deg = std::atan2(d.y, h) / kDegToRad;
-  double az = h > 0.0 ? std::atan2(d.x, -d.z) / kDegToRad : 0.0;
+  *elevation_deg = std::atan2(d.y, h) / kDeg;
+  double az = h > 0.0 ? std::atan2(d.x, -d.z) / kDeg : 0.0;
   if (az <= -180.0) az += 360.0;
   *azimuth_deg = az;
 }
 
 double Light::horizontal_illuminance_lux() const {
-  return elevation_deg > 0.0 ? illuminance_lux * std::sin(elevation_deg * kDegToRad) : 0.0;
+  return elevation_deg > 0.0 ? illuminance_lux * std::sin(elevation_deg * kDeg) : 0.0;
 }
 
 double LightsDocument::lights_horizontal_lux() const {

@@ -3,6 +3,7 @@
 #include "probe/colour/colorspace.h"
 #include "probe/core/error.h"
 #include "probe/core/number_format.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -161,8 +162,8 @@ PhotometryPass measure(const Image& img, const Layout& layout, const std::array<
 
 double excess_illuminance_in_cone(const Image& img, const Layout& layout, const std::array<double, 3>& w,
                                   const Vec3& d, double cone_deg) {
-  const double cos_in = std::cos(cone_deg * 3.14159265358979323846 / 180.0);
-  const double cos_out = std::cos(std::min(2.0 * cone_deg, 180.0) * 3.14159265358979323846 / 180.0);
+  const double cos_in = std::cos(cone_deg * kPi / 180.0);
+  const double cos_out = std::cos(std::min(2.0 * cone_deg, 180.0) * kPi / 180.0);
   double in_l = 0.0, in_w = 0.0, ring_l = 0.0, ring_omega = 0.0;
   for (int j = 0; j < img.height(); ++j)
     for (int i = 0; i < img.width(); ++i) {

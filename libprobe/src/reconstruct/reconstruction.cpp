@@ -5,6 +5,7 @@
 #include "probe/core/error.h"
 #include "probe/capture/instant.h"
 #include "probe/photometry/photometry.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +17,6 @@ namespace probe {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kMaxMedianResidual = 0.25;  // ln units: a median luminance error of 28 %
 
 

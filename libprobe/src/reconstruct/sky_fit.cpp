@@ -2,6 +2,7 @@
 #include "probe/reconstruct/sky_fit.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <ceres/ceres.h>
 
@@ -13,7 +14,6 @@
 namespace probe {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // One sample's geometry, fixed during the fit.
 struct SampleGeometry {

@@ -2,6 +2,7 @@
 #include "probe/reconstruct/sky_samples.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +11,6 @@
 namespace probe {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 double pixel_nits(const Image& img, const std::array<double, 3>& w, double k, int x, int y) {
   return k * (w[0] * img.at(0, x, y) + w[1] * img.at(1, x, y) + w[2] * img.at(2, x, y));

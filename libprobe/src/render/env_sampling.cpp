@@ -2,6 +2,7 @@
 #include "probe/render/env_sampling.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +10,6 @@
 namespace probe {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool is_disc(LayoutKind k) { return k == LayoutKind::kMirrorBall || k == LayoutKind::kAngular; }
 

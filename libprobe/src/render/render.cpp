@@ -4,6 +4,7 @@
 #include "probe/core/error.h"
 #include "probe/core/limits.h"
 #include "probe/photometry/lights.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <atomic>
@@ -15,7 +16,6 @@ namespace probe {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = 1e-7;
 const Vec3 kCentre(0, 1, 0);
 

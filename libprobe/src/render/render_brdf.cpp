@@ -4,6 +4,7 @@
 #include "probe/core/error.h"
 #include "probe/core/limits.h"
 #include "probe/core/text_file.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +13,6 @@
 namespace probe {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = 180 / kPi;
 
 // Index k and weight t of x on an increasing grid (clamped): value = (1−t) g[k] + t g[k+1].
 void locate(const std::vector<double>& g, double x, std::size_t* k, double* t) {
@@ -74,11 +72,11 @@ void mirror_frame(const Vec3& n, const Vec3& w, Vec3* m, Vec3* e1, Vec3* e2) {
 }  // namespace
 
 void brdf_coordinates(const Vec3& n, const Vec3& wi, const Vec3& wo, double* sigma, double* theta, double* phi) {
-  *sigma = std::acos(std::clamp(n.dot(wi), -1.0, 1.0)) * kDeg;
+  *sigma = std::acos(std::clamp(n.dot(wi), -1.0, 1.0)) * kRad;
   Vec3 m, e1, e2;
   mirror_frame(n, wi, &m, &e1, &e2);
-  *theta = std::acos(std::clamp(m.dot(wo), -1.0, 1.0)) * kDeg;
-  double p = std::atan2(wo.dot(e2), wo.dot(e1)) * kDeg;
+  *theta = std::acos(std::clamp(m.dot(wo), -1.0, 1.0)) * kRad;
+  double p = std::atan2(wo.dot(e2), wo.dot(e1)) * kRad;
   if (p < 0) p += 360;
   *phi = p;
 }
@@ -103,8 +101,8 @@ BrdfSampler::BrdfSampler(const BrdfTable& t) : t_(t) {
     for (std::size_t a = 0; a + 1 < nt; ++a)
       for (std::size_t b = 0; b + 1 < np; ++b) {
         const double mean = (lum(s, a, b) + lum(s, a + 1, b) + lum(s, a, b + 1) + lum(s, a + 1, b + 1)) / 4 - floor;
-        const double omega = (std::cos(t.theta_deg[a] / kDeg) - std::cos(t.theta_deg[a + 1] / kDeg)) *
-                             (t.phi_deg[b + 1] - t.phi_deg[b]) / kDeg;
+        const double omega = (std::cos(t.theta_deg[a] / kRad) - std::cos(t.theta_deg[a + 1] / kRad)) *
+                             (t.phi_deg[b + 1] - t.phi_deg[b]) / kRad;
         sum += std::max(0.0, mean) * omega;
         r.cdf[a * (np - 1) + b] = sum;
       }
@@ -126,7 +124,7 @@ std::size_t BrdfSampler::row_of(double sigma_deg) const {
 double BrdfSampler::lobe_probability(double sigma_o_deg) const { return rows_[row_of(sigma_o_deg)].lobe; }
 
 bool BrdfSampler::sample(const Vec3& n, const Vec3& wo, double u1, double u2, Vec3* wi) const {
-  const double so = std::acos(std::clamp(n.dot(wo), -1.0, 1.0)) * kDeg;
+  const double so = std::acos(std::clamp(n.dot(wo), -1.0, 1.0)) * kRad;
   const Row& r = rows_[row_of(so)];
   if (u1 >= r.lobe) {  // the cosine, u1 rescaled
     u1 = (u1 - r.lobe) / (1 - r.lobe);
@@ -143,9 +141,9 @@ bool BrdfSampler::sample(const Vec3& n, const Vec3& wo, double u1, double u2, Ve
   const double lo = cell ? r.cdf[cell - 1] : 0.0, hi = r.cdf[cell];
   const double rem = hi > lo ? std::clamp((u1 - lo) / (hi - lo), 0.0, 1.0) : 0.5;  // a fresh uniform
   const std::size_t a = cell / (np - 1), b = cell % (np - 1);
-  const double c0 = std::cos(t_.theta_deg[a] / kDeg), c1 = std::cos(t_.theta_deg[a + 1] / kDeg);
+  const double c0 = std::cos(t_.theta_deg[a] / kRad), c1 = std::cos(t_.theta_deg[a + 1] / kRad);
   const double ct = c0 + (c1 - c0) * rem, st = std::sqrt(std::max(0.0, 1 - ct * ct));
-  const double phi = (t_.phi_deg[b] + (t_.phi_deg[b + 1] - t_.phi_deg[b]) * u2) / kDeg;
+  const double phi = (t_.phi_deg[b] + (t_.phi_deg[b + 1] - t_.phi_deg[b]) * u2) / kRad;
   Vec3 m, e1, e2;
   mirror_frame(n, wo, &m, &e1, &e2);
   *wi = m * ct + e1 * (st * std::cos(phi)) + e2 * (st * std::sin(phi));
@@ -168,8 +166,8 @@ double BrdfSampler::pdf(const Vec3& n, const Vec3& wo, const Vec3& wi) const {
     locate(t_.phi_deg, ph, &b, &fb);
     const std::size_t cell = a * (np - 1) + b;
     const double pc = r.cdf[cell] - (cell ? r.cdf[cell - 1] : 0.0);
-    const double omega = (std::cos(t_.theta_deg[a] / kDeg) - std::cos(t_.theta_deg[a + 1] / kDeg)) *
-                         (t_.phi_deg[b + 1] - t_.phi_deg[b]) / kDeg;
+    const double omega = (std::cos(t_.theta_deg[a] / kRad) - std::cos(t_.theta_deg[a + 1] / kRad)) *
+                         (t_.phi_deg[b + 1] - t_.phi_deg[b]) / kRad;
     if (omega > 0) p += r.lobe * pc / omega;
   }
   return p;
@@ -253,7 +251,7 @@ BrdfTable make_brdf_table(const std::string& kind, double albedo, double roughne
   // ϑ: 0, then steps that halve towards the mirror direction from 180/1024° up, but no wider
   // than a quarter of the lobe (w / 4) out to 5 w, where interpolating the lobe linearly
   // between nodes holds its energy to ~1 %; doubling again beyond.
-  const double fine = std::max(180.0 / 1024, roughness * kDeg / 4), lobe_end = 5 * roughness * kDeg;
+  const double fine = std::max(180.0 / 1024, roughness * kRad / 4), lobe_end = 5 * roughness * kRad;
   t.theta_deg = {0.0};
   double v = 180.0 / 1024;
   while (v < 180) {
@@ -271,7 +269,7 @@ BrdfTable make_brdf_table(const std::string& kind, double albedo, double roughne
         (void)ph;
         std::array<double, 3> v{albedo, albedo, albedo};
         if (kind == "paint") {
-          const double x = th / kDeg;
+          const double x = th / kRad;
           const double lobe = 0.5 * albedo * std::exp(-x * x / (2 * w * w)) / (2 * w * w);
           v = {0.30 * albedo + lobe, 0.03 * albedo + lobe, 0.03 * albedo + lobe};
         }

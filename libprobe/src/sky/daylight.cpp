@@ -2,6 +2,7 @@
 #include "probe/sky/daylight.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <array>
@@ -11,9 +12,6 @@
 namespace probe {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // Source: IAU 2015 Resolution B3 nominal solar radius; IAU 2012 astronomical unit.
 constexpr double kSunRadiusKm = 695700.0;

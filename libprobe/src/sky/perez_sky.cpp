@@ -6,6 +6,7 @@
 
 #include "probe/sky/daylight.h"
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +15,6 @@
 namespace probe {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Upper ε edges of bins 1…7 (bin 8 is everything above; gendaylit clamps ε below 12.01).
 constexpr std::array<double, 7> kEpsilonEdges = {1.065, 1.230, 1.500, 1.950, 2.800, 4.500, 6.200};

@@ -9,6 +9,7 @@
 // intermediate sky's η) at γ = Z_s. Adaptive Gauss–Kronrod (7/15) on each piece in γ, and again
 // in ψ, converges to better than 1e-12 relative in 10⁴–10⁵ evaluations.
 #include "probe/sky/sky_model.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <array>
@@ -18,8 +19,6 @@
 namespace probe {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Source: QUADPACK qk15 (Piessens et al. 1983): Kronrod nodes and weights on [−1, 1], and the
 // embedded 7-point Gauss weights for the odd-indexed nodes.

@@ -4,6 +4,7 @@
 
 #include "probe/core/error.h"
 #include "probe/sky/perez_sky.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +14,6 @@
 namespace probe {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double clamp_unit(double x) { return x < -1.0 ? -1.0 : (x > 1.0 ? 1.0 : x); }
 

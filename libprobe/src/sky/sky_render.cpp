@@ -2,6 +2,7 @@
 
 #include "probe/colour/colorspace.h"
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include "core/parallel.h"
 
@@ -12,8 +13,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Nominal angular size of a pixel (radians): the side of a square of the mean solid angle.
 double nominal_pixel_angle(const Layout& layout) {

@@ -2,14 +2,13 @@
 
 #include "probe/core/error.h"
 #include "probe/sky/sky_render.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace probe {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 }  // namespace
 
 BakedDisk bake_light(const Light& light, double radius_rad, const Layout& layout,

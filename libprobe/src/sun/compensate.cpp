@@ -3,6 +3,7 @@
 
 #include "probe/sky/daylight.h"
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,6 @@ namespace probe {
 namespace {
 
 using json = nlohmann::ordered_json;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Illuminance in words: whole lux from 100 lx up, 4 digits below.
 std::string lux(double v) { return v >= 100.0 ? format_fixed(v, 0) : format_sig(v, 4); }

@@ -2,14 +2,13 @@
 #pragma once
 
 #include "probe/core/layout.h"
+#include "probe/core/math.h"
 
 #include <cstdint>
 #include <vector>
 
 namespace probe::extract_detail {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr int kSectors = 8;        // 45° of azimuth each
 constexpr int kSegments = 32;      // 2 bands × 8 sectors per hemisphere; upper first
 constexpr std::uint8_t kMasked = 255;

@@ -1,6 +1,7 @@
 #include "probe/capture/place.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "test_dir.h"
 
 #include <gtest/gtest.h>
@@ -69,7 +70,7 @@ TEST(Coordinates, DecimalAndDms) {
 // error below 1 mm), written here independently of GeographicLib.
 double meridian_arc_m(double lat_deg) {
   const double a = 6378137.0, f = 1 / 298.257223563, e2 = f * (2 - f);
-  const double e4 = e2 * e2, e6 = e4 * e2, p = lat_deg * M_PI / 180;
+  const double e4 = e2 * e2, e6 = e4 * e2, p = lat_deg * kPi / 180;
   return a * ((1 - e2 / 4 - 3 * e4 / 64 - 5 * e6 / 256) * p - (3 * e2 / 8 + 3 * e4 / 32 + 45 * e6 / 1024) * std::sin(2 * p) +
               (15 * e4 / 256 + 45 * e6 / 1024) * std::sin(4 * p) - (35 * e6 / 3072) * std::sin(6 * p));
 }

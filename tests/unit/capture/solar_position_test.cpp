@@ -5,6 +5,7 @@
 
 #include "probe/core/error.h"
 #include "probe/capture/solar_position.h"
+#include "probe/core/math.h"
 #include "reference_tsv.h"
 #include "utc_at.h"
 
@@ -21,17 +22,16 @@ using probe::Site;
 using probe::SolarPosition;
 using probe::TimeScales;
 using probe::UtcInstant;
-
-constexpr double kPi = 3.14159265358979323846;
-double rad(double d) { return d * kPi / 180.0; }
+using probe::deg_to_rad;
+using probe::kPi;
 
 using probe::testing::at;
 
 // Great-circle angle (degrees) between two (zenith, azimuth) directions.
 double separation_deg(double z1, double a1, double z2, double a2) {
-  const double x1 = std::sin(rad(z1)) * std::sin(rad(a1)), y1 = std::sin(rad(z1)) * std::cos(rad(a1));
-  const double x2 = std::sin(rad(z2)) * std::sin(rad(a2)), y2 = std::sin(rad(z2)) * std::cos(rad(a2));
-  const double w1 = std::cos(rad(z1)), w2 = std::cos(rad(z2));
+  const double x1 = std::sin(deg_to_rad(z1)) * std::sin(deg_to_rad(a1)), y1 = std::sin(deg_to_rad(z1)) * std::cos(deg_to_rad(a1));
+  const double x2 = std::sin(deg_to_rad(z2)) * std::sin(deg_to_rad(a2)), y2 = std::sin(deg_to_rad(z2)) * std::cos(deg_to_rad(a2));
+  const double w1 = std::cos(deg_to_rad(z1)), w2 = std::cos(deg_to_rad(z2));
   const double cx = y1 * w2 - w1 * y2, cy = w1 * x2 - x1 * w2, cz = x1 * y2 - y1 * x2;
   return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), x1 * x2 + y1 * y2 + w1 * w2) * 180.0 /
          kPi;

@@ -1,6 +1,7 @@
 #include "probe/core/layout.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <ImfArray.h>
 #include <ImfRgbaFile.h>
@@ -16,8 +17,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 constexpr std::array<LayoutKind, 6> kAllKinds{LayoutKind::kLatLong,    LayoutKind::kMirrorBall,
                                               LayoutKind::kAngular,    LayoutKind::kCubeVCross,

@@ -1,6 +1,8 @@
 #include "probe/core/resample.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
+#include "probe/photometry/lights.h"
 
 #include <gtest/gtest.h>
 
@@ -14,15 +16,7 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-
 using Sky = std::function<double(const Vec3&)>;
-
-Vec3 from_angles(double azimuth_deg, double elevation_deg) {
-  const double p = azimuth_deg * kDeg, e = elevation_deg * kDeg;
-  return Vec3(std::sin(p) * std::cos(e), std::sin(e), -std::cos(p) * std::cos(e));
-}
 
 double azimuth_deg(const Vec3& d) { return std::atan2(d.x, -d.z) / kDeg; }
 double elevation_deg(const Vec3& d) { return std::asin(d.y / d.length()) / kDeg; }
@@ -204,7 +198,7 @@ TEST(ResampleRotation, AboutUpShowsInputAzimuthPlusDegrees) {
   // A bright pixel at input azimuth +30° must appear at output azimuth 0.
   const Layout layout(LayoutKind::kLatLong, 512, 256);
   Image in(512, 256);
-  const Vec3 spot = from_angles(30.0, 10.0);
+  const Vec3 spot = direction_from_deg(30.0, 10.0);
   add_sun_pixel(&in, layout, 0, spot, 1.0);
   const Vec3 seen = centroid(in, layout, 0);  // the pixel's centre, within half a pixel of spot
   ResampleOptions opt;
@@ -222,7 +216,7 @@ TEST(ResampleRotation, MatchesTheDesignFormula) {
   // d_in(φ + deg, e) = R · d_out(φ, e) for the DESIGN §3 direction formula.
   const Mat3 r = rotation_about_up(47.0);
   for (double phi : {-170.0, -30.0, 0.0, 65.0})
-    EXPECT_LT((apply(r, from_angles(phi, 20.0)) - from_angles(phi + 47.0, 20.0)).length(), 1e-12);
+    EXPECT_LT((apply(r, direction_from_deg(phi, 20.0)) - direction_from_deg(phi + 47.0, 20.0)).length(), 1e-12);
 }
 
 TEST(ResampleRotation, EulerConventions) {
@@ -231,7 +225,7 @@ TEST(ResampleRotation, EulerConventions) {
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(yaw[i][k], up[i][k], 1e-15);
   // Pitch: the output's centre (−Z) shows the input 12° above the horizon.
-  EXPECT_LT((apply(rotation_from_euler(0, 12, 0), Vec3(0, 0, -1)) - from_angles(0, 12)).length(),
+  EXPECT_LT((apply(rotation_from_euler(0, 12, 0), Vec3(0, 0, -1)) - direction_from_deg(0, 12)).length(),
             1e-12);
   // Roll: the output's zenith shows the input's zenith tilted towards +X.
   const double s = std::sin(8 * kDeg), c = std::cos(8 * kDeg);
@@ -247,7 +241,7 @@ TEST(ResampleRotation, EulerConventions) {
 TEST(ResampleRotation, PreservesEnergyAndMovesTheSky) {
   // Channel 0: a one-pixel sun alone; 1: a clear sky; 2: a function linear in d.
   const Layout layout(LayoutKind::kLatLong, 512, 256);
-  const Vec3 sun = from_angles(40.0, 30.0);
+  const Vec3 sun = direction_from_deg(40.0, 30.0);
   Image in = render(layout, {[](const Vec3&) { return 0.0; }, clear_sky(sun),
                              [](const Vec3& d) { return 2.0 + d.x; }});
   add_sun_pixel(&in, layout, 0, sun, 0.5);
@@ -311,7 +305,7 @@ TEST(Resample, UniformStaysUniformThroughEveryConversion) {
 TEST(Resample, IdentityIsACopy) {
   // Footprints of an identity are the input pixels themselves, so even a one-pixel sun stays put.
   const Layout layout(LayoutKind::kLatLong, 256, 128);
-  const Vec3 sun = from_angles(-60.0, 20.0);
+  const Vec3 sun = direction_from_deg(-60.0, 20.0);
   Image in = render(layout, {overcast, clear_sky(sun), [](const Vec3& d) { return 1 + d.z; }});
   add_sun_pixel(&in, layout, 0, sun, 1.0);
   const Image out = resample(in, layout, layout);
@@ -387,7 +381,7 @@ TEST(Resample, RejectsAnImageOfAnotherSize) {
 TEST(Resample, ThreadCountDoesNotChangeTheResult) {
   // Every output pixel is computed on its own and the sums run in fixed chunks: bit-identical.
   const Layout lin(LayoutKind::kLatLong, 256, 128), lout = sized(LayoutKind::kCubeHCross, 256);
-  const Vec3 sun = from_angles(10, 45);
+  const Vec3 sun = direction_from_deg(10, 45);
   Image in = render(lin, {overcast, clear_sky(sun), overcast});
   add_sun_pixel(&in, lin, 0, sun, 1.0);
   ResampleOptions one, three;
@@ -411,7 +405,7 @@ TEST(ResampleSun, SubPixelSunSurvives8192To512) {
   // Why 5 % of the sky's 6π: a sun that dominated the total would be rescued by the global
   // renormalisation; this one must be kept by the local conservation itself.
   const double e_sun = 0.05 * integral(in, lin, 1);
-  const Vec3 pixel_sun = from_angles(23.7, 37.3), disc_sun = from_angles(-61.2, 18.9);
+  const Vec3 pixel_sun = direction_from_deg(23.7, 37.3), disc_sun = direction_from_deg(-61.2, 18.9);
   add_sun_pixel(&in, lin, 0, pixel_sun, e_sun);
   add_sun_disc(&in, lin, 2, disc_sun, 0.53, 1.0);
   const double disc_in = sun_energy(in, lin, 2, 1, disc_sun, 1.0);
@@ -437,7 +431,7 @@ struct RoundTrip {
 
 RoundTrip round_trip(LayoutKind via, int width, const std::vector<Vec3>& suns) {
   const Layout ll(LayoutKind::kLatLong, width, width / 2), mid = sized(via, width);
-  const Vec3 clear_sun = from_angles(15.0, 40.0);
+  const Vec3 clear_sun = direction_from_deg(15.0, 40.0);
   Image in = render(ll, {overcast, overcast, clear_sky(clear_sun)});
   // Why 2 % of the sky each: as in the 8192 case, small enough that the renormalisation cannot
   // hide a local loss.
@@ -499,7 +493,7 @@ TEST(ResampleSun, DiscSunsAtTheZenithKeepTheirEnergy) {
   // (azimuth, degrees from the zenith)
   const std::pair<double, double> positions[] = {{17, 0}, {17, 0.3}, {17, 4}, {30, 4}};
   for (const auto& [az_deg, off_deg] : positions) {
-    const Vec3 sun = from_angles(az_deg, 90.0 - off_deg);
+    const Vec3 sun = direction_from_deg(az_deg, 90.0 - off_deg);
     Image in = render(ll, {overcast, overcast, overcast});
     add_sun_disc(&in, ll, 0, sun, 0.53, 3000.0);  // ≈ 1 % of the sky's energy
     const double want = sun_energy(in, ll, 0, 1, sun, 1.5);

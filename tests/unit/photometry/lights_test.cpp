@@ -2,6 +2,7 @@
 
 #include "probe/core/error.h"
 #include "probe/core/limits.h"
+#include "probe/core/math.h"
 #include "test_dir.h"
 
 #include <gtest/gtest.h>
@@ -60,7 +61,7 @@ TEST(Lights, ParsesTheDesignExampleAndKeepsUnknownKeys) {
   EXPECT_EQ(back.lights[0].extra["reason"], "compact, neutral");
   EXPECT_EQ(back.extra["note"]["kept"], true);
   EXPECT_EQ(back.history.size(), 1u);
-  EXPECT_NEAR(back.lights[0].horizontal_illuminance_lux(), 90000.0 * std::sin(l.elevation_deg * M_PI / 180), 1e-6);
+  EXPECT_NEAR(back.lights[0].horizontal_illuminance_lux(), 90000.0 * std::sin(l.elevation_deg * kPi / 180), 1e-6);
 }
 
 TEST(Lights, HistoryGrows) {

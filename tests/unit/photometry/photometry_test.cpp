@@ -1,6 +1,7 @@
 #include "probe/photometry/photometry.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +9,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Image uniform(int w, int h, float v) {
   Image img(w, h);

@@ -1,6 +1,7 @@
 #include "probe/photometry/range.h"
 
 #include "probe/io/image_io.h"
+#include "probe/core/math.h"
 #include "shared_probe.h"
 
 #include <gtest/gtest.h>
@@ -12,7 +13,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::array<double, 3> kGrey{0.25, 0.5, 0.25};  // sums to 1: luminance of (v,v,v) is v
 
 RangeResult analyse(const Image& img, const Layout& layout, double k, int plateau = 4, bool half = false) {

@@ -6,6 +6,7 @@
 
 #include "probe/core/error.h"
 #include "probe/sky/sky_render.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +15,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 const std::array<double, 3> kRec709{0.2126, 0.7152, 0.0722};
 
 // RP-21 clear sky (sky-and-sun.md §4.1): E_kh = 0.8 + 15.5 √sin α klx (eq. 22); E_dn = E_xt

@@ -5,6 +5,7 @@
 #include "probe/core/error.h"
 #include "probe/photometry/lights.h"
 #include "probe/sky/sky_render.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +14,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::array<double, 3> kRec709{0.2126, 0.7152, 0.0722};
 
 struct Rendered {

@@ -6,6 +6,7 @@
 #include "probe/core/error.h"
 #include "probe/photometry/lights.h"
 #include "probe/sky/sky_render.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +15,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::array<double, 3> kRec709{0.2126, 0.7152, 0.0722};
 
 Image render(const Layout& layout, const SkySpec& sky, const Vec3& sun, double zenith, const CaptureDefects& d) {

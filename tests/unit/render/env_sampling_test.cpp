@@ -5,6 +5,7 @@
 
 #include "probe/core/error.h"
 #include "probe/photometry/photometry.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +15,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::array<double, 3> kW{0.2126, 0.7152, 0.0722};
 
 // A map with smooth variation, a hot spot (a "sun") and colour; every pixel positive.

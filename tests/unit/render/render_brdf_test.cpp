@@ -5,6 +5,7 @@
 
 #include "probe/core/error.h"
 #include "probe/render/render.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +14,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(BrdfCoordinates, HandWorkedCases) {
   // Normal +Z, light at σ = 30° in the xz plane: mirror direction (−sin 30°, 0, cos 30°).

@@ -8,6 +8,7 @@
 #include "probe/core/error.h"
 #include "probe/photometry/lights.h"
 #include "probe/photometry/photometry.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::array<double, 3> kW{0.2126, 0.7152, 0.0722};
 const Vec3 kC(0, 1, 0);
 

@@ -1,6 +1,7 @@
 #include "probe/sky/daylight.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "reference_tsv.h"
 
 #include <gtest/gtest.h>
@@ -10,9 +11,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 TEST(Daylight, SunSkyRatioTableReproduced) {
   const testing::ReferenceTable t = testing::read_reference("sun_sky_ratio.tsv");

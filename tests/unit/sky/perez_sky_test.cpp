@@ -2,6 +2,7 @@
 
 #include "probe/sky/daylight.h"
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "reference_tsv.h"
 
 #include <gtest/gtest.h>
@@ -12,9 +13,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 std::size_t param_index(const std::string& p) { return static_cast<std::size_t>(p[0] - 'a'); }
 

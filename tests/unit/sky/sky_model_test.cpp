@@ -1,6 +1,7 @@
 #include "probe/sky/sky_model.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "reference_tsv.h"
 
 #include <gtest/gtest.h>
@@ -12,9 +13,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // The reference tables give azimuths clockwise from north; with orientation 0 (DESIGN §3) that
 // is the map azimuth.

@@ -2,6 +2,7 @@
 
 #include "probe/photometry/lights.h"
 #include "probe/photometry/photometry.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::array<double, 3> kRec709{0.2126390, 0.7151687, 0.0721923};
 
 TEST(SkyRender, DiskCoverageSumsToTheDiskInEveryLayoutAndSize) {

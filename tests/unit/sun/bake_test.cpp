@@ -9,6 +9,7 @@
 #include "probe/sun/extract.h"
 #include "probe/photometry/photometry.h"
 #include "probe/photometry/range.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -17,8 +18,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kK = 179.0;
 const std::array<double, 3> kW = luminance_weights(Chromaticities{});
 

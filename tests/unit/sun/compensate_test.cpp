@@ -1,6 +1,7 @@
 #include "probe/sun/compensate.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "reference_tsv.h"
 
 #include <gtest/gtest.h>
@@ -10,9 +11,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // IES RP-21 clear sky written out from reference/sky-and-sun.md §4.1, independently of
 // daylight.cpp: E_dn = 127.5 klx · exp(−0.21 m) with the Kasten–Young air mass, and

@@ -10,6 +10,7 @@
 #include "probe/photometry/range.h"
 #include "probe/sky/sky_model.h"
 #include "probe/sky/sky_render.h"
+#include "probe/core/math.h"
 
 #include <gtest/gtest.h>
 
@@ -23,8 +24,6 @@
 namespace probe {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kK = 179.0;                       // nits per unit of the renders
 constexpr double kSunRadiusRad = 0.2665 * kDeg;    // the render's default sun (0.533° / 2)
 const std::array<double, 3> kW = luminance_weights(Chromaticities{});  // Rec.709, as render_sky
