@@ -125,7 +125,7 @@ void convert_colorspace(Image& img, const std::string& from, const std::string& 
   if (processor->isNoOp() || img.empty()) return;
   const auto cpu = with_ocio_errors([&] { return processor->getDefaultCPUProcessor(); });
   const int w = img.width();
-  for_each_strip(img.height(), threads, [&](int y0, int y1) {
+  parallel_row_strips(img.height(), threads, [&](int y0, int y1) {
     const std::size_t first = static_cast<std::size_t>(y0) * w;
     OCIO::PlanarImageDesc strip(img.plane(0) + first, img.plane(1) + first, img.plane(2) + first,
                                 nullptr, w, y1 - y0);

@@ -98,7 +98,7 @@ std::vector<std::uint8_t> render_preview(const Image& img, const PreviewOptions&
   const float scale = static_cast<float>(std::exp2(ev));
   const int w = img.width();
   std::vector<std::uint8_t> rgb(img.pixel_count() * 3);
-  for_each_strip(img.height(), opt.threads, [&](int y0, int y1) {
+  parallel_row_strips(img.height(), opt.threads, [&](int y0, int y1) {
     const std::size_t first = static_cast<std::size_t>(y0) * w;
     const std::size_t count = static_cast<std::size_t>(y1 - y0) * w;
     std::vector<float> strip(count * 3);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -19,29 +20,46 @@ int worker_count(int threads) {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-void for_each_strip(int height, int threads, const std::function<void(int y0, int y1)>& fn) {
-  const int strips = (height + kStripRows - 1) / kStripRows;
-  threads = std::max(1, std::min(worker_count(threads), strips));
+int run_team(int threads, int wanted, const std::function<void(int t)>& fn) {
+  const int team = std::max(1, std::min(worker_count(threads), wanted));
+  std::vector<std::thread> helpers;
+  helpers.reserve(static_cast<std::size_t>(team));  // then only thread creation can throw
+  for (int t = 1; t < team; ++t) {
+    try {
+      helpers.emplace_back(fn, t);
+    } catch (const std::system_error&) {
+      break;  // no thread to spare: the members we have do all the work
+    }
+  }
+  fn(0);
+  for (auto& h : helpers) h.join();
+  return 1 + static_cast<int>(helpers.size());
+}
+
+void parallel_for(int count, int chunk, int threads, const std::function<void(int begin, int end)>& fn) {
+  if (count <= 0) return;
+  chunk = std::max(1, chunk);
+  const int chunks = (count + chunk - 1) / chunk;
   std::atomic<int> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
-  auto work = [&] {
-    for (int s = next++; s < strips; s = next++) {
+  run_team(threads, chunks, [&](int) {
+    for (int c = next++; c < chunks; c = next++) {
       try {
-        const int y0 = s * kStripRows;
-        fn(y0, std::min(height, y0 + kStripRows));
+        const int begin = c * chunk;
+        fn(begin, std::min(count, begin + chunk));
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
-        next = strips;  // stop handing out work
+        next = chunks;  // stop handing out work
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  });
   if (failure) std::rethrow_exception(failure);
+}
+
+void parallel_row_strips(int height, int threads, const std::function<void(int y0, int y1)>& fn) {
+  parallel_for(height, kStripRows, threads, fn);
 }
 
 }  // namespace probe

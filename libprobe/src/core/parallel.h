@@ -1,17 +1,31 @@
-// Private to libprobe: the strip-parallel loop of whole-image passes (colour conversion,
-// previews, sky rendering, source extraction).
+// Private to libprobe: its one thread mechanism. Every parallel loop and every reader's or
+// writer's helper threads go through here, so --threads means the same everywhere.
 #pragma once
 
 #include <functional>
 
 namespace probe {
 
-// Calls fn(y0, y1) for consecutive row ranges of 64 rows covering [0, height), on up to
-// `threads` threads (0: one per core), handed out dynamically so that uneven rows do not leave
-// threads idle. The first exception thrown by fn is rethrown after all threads finish.
-void for_each_strip(int height, int threads, const std::function<void(int y0, int y1)>& fn);
-
-// The number of threads for_each_strip uses for `threads` (0: one per core).
+// The number of threads `threads` asks for (0: one per core).
 int worker_count(int threads);
+
+// Calls fn(begin, end) for consecutive ranges of `chunk` items covering [0, count), on up to
+// `threads` threads (0: one per core; the calling thread is one of them), handed out
+// dynamically so that uneven ranges do not leave threads idle. Each range is handed out exactly
+// once, so a result written per range does not depend on the thread count. The first exception
+// thrown by fn is rethrown after all threads finish; no range starts after it.
+void parallel_for(int count, int chunk, int threads, const std::function<void(int begin, int end)>& fn);
+
+// parallel_for over the rows [0, height) of an image in strips of 64 rows: the whole-image
+// passes (colour conversion, previews, sky rendering, source extraction).
+void parallel_row_strips(int height, int threads, const std::function<void(int y0, int y1)>& fn);
+
+// Runs fn(t) for t = 0 … team − 1 at the same time, t = 0 on the calling thread and the others
+// on helper threads, for team = min(threads, wanted) threads (threads 0: one per core); returns
+// when all have returned. When the system has no thread to spare, the team is smaller (at least
+// the calling thread): fn must share its work out dynamically, so fewer members still do it all.
+// fn must not throw (a helper's exception would end the process): members catch their own.
+// Returns the team size that ran.
+int run_team(int threads, int wanted, const std::function<void(int t)>& fn);
 
 }  // namespace probe

@@ -18,32 +18,29 @@
 #include "probe/core/error.h"
 #include "probe/core/math.h"
 
+#include "core/parallel.h"
+#include "core/pixel_grid.h"
+#include "core/polygon.h"
+
 #include <Imath/ImathVec.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <exception>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace probe {
 namespace {
 
-using Vec2 = Imath::V2d;
-using Rgb = std::array<double, 3>;
+using namespace resample_detail;
+using polygon::CutBuffers;
+using polygon::Piece;
+using polygon::Polygon;
+using polygon::cut;
+using polygon::signed_area2;
 
-// Footprint edges closer to a lat-long's pole (or a disc's rim) than this many times their
-// length are followed as curves. Why: a footprint's edges are straight in the input image while
-// the true pixel edges curve. Shared edges keep the footprints tiling whatever the bend, but a
-// bent footprint measures its output pixel's solid angle, and so that pixel's energy, wrongly.
-// Opposite edges bend alike and cancel, except around a layout's singularity, where footprints
-// are fans and arcs: there the error is about (length / distance)² / 8, 1.4e-4 at 1/30 (at
-// 1/10, a 0.53° sun 4° from a 1024-wide lat-long's zenith lost 0.9 %; now it keeps 2.5e-5).
-constexpr double kSingularZoneRatio = 30.0;
 // An edge is cut at its midpoint while that point's image lies farther than this (input pixels)
 // from the chord: the solid angle of a footprint one pixel thick is then right to ~1e-3, and its
 // neighbours err the other way on the shared edge.
@@ -54,44 +51,6 @@ constexpr int kMaxEdgeDepth = 8;  // up to 256 segments an edge
 // output pixel is far below any visible error, and the splitting only follows the parts that
 // straddle.
 constexpr int kMaxSplitDepth = 6;
-int worker_count(int requested) {
-  if (requested > 0) return requested;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw > 0 ? static_cast<int>(hw) : 1;
-}
-
-// Runs body(begin, end) over [0, count) in chunks on `workers` threads; chunk c goes to worker
-// c % workers. Rethrows the first exception of any worker.
-template <class Body>
-void parallel_chunks(int count, int chunk, int workers, Body body) {
-  const int chunks = (count + chunk - 1) / chunk;
-  workers = std::max(1, std::min(workers, chunks));
-  auto run = [&](int w) {
-    for (int c = w; c < chunks; c += workers) body(c * chunk, std::min(count, (c + 1) * chunk));
-  };
-  if (workers == 1) {
-    run(0);
-    return;
-  }
-  std::vector<std::thread> pool;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  for (int w = 0; w < workers; ++w) {
-    pool.emplace_back([&, w] {
-      try {
-        run(w);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    });
-  }
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
-// Rows per chunk: small enough to balance the workers, large enough to amortise a chunk's setup.
-int row_chunk(int rows, int workers) { return std::max(1, std::min(32, rows / (4 * workers))); }
 
 // m · d, with m[row][column] acting on column vectors.
 Vec3 apply(const Mat3& m, const Vec3& d) {
@@ -107,262 +66,6 @@ Mat3 multiply(const Mat3& a, const Mat3& b) {
     for (int j = 0; j < 3; ++j)
       m[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
   return m;
-}
-
-// A layout's pixels as a grid: exact solid angles and the region each pixel belongs to.
-// Why regions: neighbouring image pixels are neighbouring directions only within one cube face or
-// cross cell, so footprints and interpolation never cross a region's edge; a lat-long instead
-// wraps around in x.
-class PixelGrid {
- public:
-  PixelGrid(const Layout& layout, int workers)
-      : layout_(layout),
-        width_(layout.width()),
-        height_(layout.height()),
-        face_(layout.face_size()),
-        wraps_(layout.kind() == LayoutKind::kLatLong),
-        disc_(layout.kind() == LayoutKind::kMirrorBall || layout.kind() == LayoutKind::kAngular) {
-    // Why: a lat-long pixel's solid angle depends on its row only (DESIGN §3), so one value a
-    // row keeps a 16384 × 8192 map's table small.
-    if (wraps_) {
-      row_.resize(height_);
-      for (int j = 0; j < height_; ++j) row_[j] = layout.solid_angle(0, j);
-      row_slope_.resize(height_);
-      for (int j = 0; j < height_; ++j) row_slope_[j] = slope_from(0, j, 1);
-      return;
-    }
-    pixel_.resize(static_cast<std::size_t>(width_) * height_);
-    parallel_chunks(height_, row_chunk(height_, workers), workers, [&](int j0, int j1) {
-      std::vector<double> omega(width_);
-      for (int j = j0; j < j1; ++j) {
-        layout.row_weights(j, omega.data(), nullptr, nullptr);
-        std::copy(omega.begin(), omega.end(), pixel_.begin() + index(0, j));
-      }
-    });
-  }
-
-  const Layout& layout() const { return layout_; }
-  int width() const { return width_; }
-  int height() const { return height_; }
-  // True when the segment a–b (image points) lies closer to a lat-long's pole or a disc's rim,
-  // where the layout's mapping is singular, than kSingularZoneRatio times its length.
-  bool near_singularity(const Vec2& a, const Vec2& b) const {
-    if (wraps_) {
-      // In rows (π/H of arc each): one column spans 2π/W · sin θ = sin θ rows at θ from a pole.
-      auto rows = [&](const Vec2& p) { return std::min(p.y, height_ - p.y); };
-      const double near = std::min(rows(a), rows(b)), far = std::max(rows(a), rows(b));
-      const double across = std::abs(difference(a, b).x) * std::sin(kPi * far / height_);
-      const double length = std::max({std::abs(b.y - a.y), across, 1e-9});
-      return near < kSingularZoneRatio * length;
-    }
-    if (!disc_) return false;
-    const Vec2 c(0.5 * width_, 0.5 * height_);
-    const double rim = 0.5 * width_;
-    const double near = rim - std::max((a - c).length(), (b - c).length());
-    return near < kSingularZoneRatio * (b - a).length();
-  }
-  // True for a lat-long's pole lines y = 0 and y = H, each of which is a single direction.
-  bool on_pole(const Vec2& p) const {
-    constexpr double kEps = 1e-9;  // pixels
-    return wraps_ && (p.y <= kEps || p.y >= height_ - kEps);
-  }
-  std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * width_ + i; }
-
-  // Exact solid angle (sr) of pixel (i, j), inside the image.
-  double solid_angle(int i, int j) const { return wraps_ ? row_[j] : pixel_[index(i, j)]; }
-  int region(int i, int j) const { return face_ > 0 ? (j / face_) * 8 + i / face_ : 0; }
-  // Column i wrapped around for a lat-long, or −1 outside the image.
-  int column(int i) const {
-    if (i >= 0 && i < width_) return i;
-    if (wraps_) return ((i % width_) + width_) % width_;
-    return -1;
-  }
-  // True when pixel (i, j) and its four neighbours are valid pixels of one region and
-  // index ± 1, index ± width address those neighbours.
-  bool interior(int i, int j) const {
-    if (i < 1 || i >= width_ - 1 || j < 1 || j >= height_ - 1) return false;
-    if (wraps_) return true;
-    if (face_ > 0) return !on_region_edge(i, j) && pixel_[index(i, j)] > 0.0f;
-    return pixel_[index(i - 1, j)] > 0.0f && pixel_[index(i + 1, j)] > 0.0f &&
-           pixel_[index(i, j - 1)] > 0.0f && pixel_[index(i, j + 1)] > 0.0f;
-  }
-  // Slopes of the solid angle per image area, (dρ/dx, dρ/dy) in sr/px³, at pixel (i, j), from
-  // its neighbours in its region; limited so that ρ stays ≥ 0 across the pixel.
-  Vec2 density_slope(int i, int j) const {
-    if (wraps_) return Vec2(0.0, row_slope_[j]);
-    return Vec2(slope_from(i, j, 0), slope_from(i, j, 1));
-  }
-  // Pixel (column(i), j) when it is inside the image, in `region` and not masked.
-  bool usable(int i, int j, int region, std::size_t* idx) const {
-    const int col = column(i);
-    if (col < 0 || j < 0 || j >= height_ || this->region(col, j) != region ||
-        !(solid_angle(col, j) > 0.0))
-      return false;
-    *idx = index(col, j);
-    return true;
-  }
-  // The pixel holding image point (x, y); points on or beyond the border go to the nearest one.
-  void containing(double x, double y, int* i, int* j) const {
-    const int ix = static_cast<int>(std::floor(x));
-    *i = wraps_ ? column(ix) : std::clamp(ix, 0, width_ - 1);
-    *j = std::clamp(static_cast<int>(std::floor(y)), 0, height_ - 1);
-  }
-  // b − a in image pixels, the short way round a lat-long.
-  Vec2 difference(const Vec2& a, const Vec2& b) const {
-    Vec2 d = b - a;
-    if (wraps_) {
-      if (d.x > 0.5 * width_) d.x -= width_;
-      if (d.x < -0.5 * width_) d.x += width_;
-    }
-    return d;
-  }
-  // True when pixel (i, j) touches a region's edge (cube layouts only): its corners are then
-  // computed just inside it, because a corner on the edge may belong to another face.
-  bool on_region_edge(int i, int j) const {
-    return face_ > 0 && (i % face_ == 0 || (i + 1) % face_ == 0 || j % face_ == 0 ||
-                         (j + 1) % face_ == 0);
-  }
-
- private:
-  double slope_from(int i, int j, int axis) const {
-    const int di = axis == 0 ? 1 : 0, dj = axis == 1 ? 1 : 0, region = this->region(i, j);
-    std::size_t idx;
-    const bool lo = usable(i - di, j - dj, region, &idx);
-    const bool hi = usable(i + di, j + dj, region, &idx);
-    const double rho = solid_angle(i, j);
-    auto at = [&](int k) { return solid_angle(column(i + k * di), j + k * dj); };
-    double g = 0.0;
-    if (lo && hi) {
-      g = 0.5 * (at(1) - at(-1));
-    } else if (hi) {
-      g = at(1) - rho;
-    } else if (lo) {
-      g = rho - at(-1);
-    }
-    return std::clamp(g, -2.0 * rho, 2.0 * rho);
-  }
-
-  const Layout& layout_;
-  int width_;
-  int height_;
-  int face_;
-  bool wraps_;
-  bool disc_;  // mirror ball or angular map: the disc inscribed in the image
-  std::vector<double> row_;        // lat-long: solid angle of each row's pixels
-  std::vector<double> row_slope_;  // lat-long: dρ/dy of each row
-  std::vector<float> pixel_;  // other layouts: solid angle of each pixel
-};
-
-// ---- polygons in an image, cut along its pixel grid ----
-
-// A simple polygon (vertices in order, either orientation).
-using Polygon = std::vector<Vec2>;
-
-// Splits p by the grid line x = at (axis 0) or y = at (axis 1) into its parts on each side
-// (Sutherland–Hodgman; the parts' signed areas are right for any simple polygon).
-void split(const Polygon& p, int axis, double at, Polygon* below, Polygon* above) {
-  below->clear();
-  above->clear();
-  const std::size_t n = p.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec2& a = p[k];
-    const Vec2& b = p[k + 1 < n ? k + 1 : 0];
-    const double da = a[axis] - at, db = b[axis] - at;
-    if (da <= 0.0) below->push_back(a);
-    if (da >= 0.0) above->push_back(a);
-    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) {
-      const Vec2 c = a + (b - a) * (da / (da - db));
-      below->push_back(c);
-      above->push_back(c);
-    }
-  }
-}
-
-// The part of a polygon in pixel cell (x, y) of the unbounded grid, with its moments about the
-// cell's centre (X, Y = x − x_c, y − y_c; signed like the polygon's orientation): area ∫dA (px²),
-// first ∫X, ∫Y and second ∫X², ∫XY, ∫Y².
-struct Piece {
-  int x, y;
-  double area;
-  Vec2 first;
-  double xx, xy, yy;
-};
-
-// Why: Green's theorem on each edge (the shoelace formula and its first- and second-moment
-// analogues), exact for polygons.
-Piece moments(const Polygon& p, int x, int y) {
-  Piece m{x, y, 0.0, Vec2(0.0, 0.0), 0.0, 0.0, 0.0};
-  const Vec2 c(x + 0.5, y + 0.5);
-  const std::size_t n = p.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 s = p[k] - c, t = p[k + 1 < n ? k + 1 : 0] - c;
-    const double cross = s.x * t.y - t.x * s.y;
-    m.area += cross;
-    m.first += (s + t) * cross;
-    m.xx += (s.x * s.x + s.x * t.x + t.x * t.x) * cross;
-    m.yy += (s.y * s.y + s.y * t.y + t.y * t.y) * cross;
-    m.xy += (s.x * t.y + 2.0 * s.x * s.y + 2.0 * t.x * t.y + t.x * s.y) * cross;
-  }
-  m.area /= 2.0;
-  m.first /= 6.0;
-  m.xx /= 12.0;
-  m.yy /= 12.0;
-  m.xy /= 24.0;
-  return m;
-}
-
-// Buffers for cut(), reused so that cutting allocates nothing once warm.
-struct CutBuffers {
-  std::array<Polygon, 2> rest, strip;
-  Polygon cell;
-  std::vector<Piece> pieces;
-};
-
-// Cuts polygon p into its pieces, one a cell it covers, into b->pieces.
-void cut(const Polygon& p, CutBuffers* b) {
-  b->pieces.clear();
-  double x_lo = p[0].x, x_hi = x_lo, y_lo = p[0].y, y_hi = y_lo;
-  for (const Vec2& v : p) {
-    x_lo = std::min(x_lo, v.x);
-    x_hi = std::max(x_hi, v.x);
-    y_lo = std::min(y_lo, v.y);
-    y_hi = std::max(y_hi, v.y);
-  }
-  const int x0 = static_cast<int>(std::floor(x_lo)), x1 = static_cast<int>(std::floor(x_hi));
-  const int y0 = static_cast<int>(std::floor(y_lo)), y1 = static_cast<int>(std::floor(y_hi));
-  if (x0 == x1 && y0 == y1) {  // the common case when downsampling: inside one cell
-    b->pieces.push_back(moments(p, x0, y0));
-    return;
-  }
-  // Strips of one column are split off the rest, and cells of one row off each strip.
-  int r = 0;
-  b->rest[r] = p;
-  for (int x = x0; x <= x1; ++x) {
-    int st = 0;
-    if (x < x1) {
-      split(b->rest[r], 0, x + 1.0, &b->strip[st], &b->rest[1 - r]);
-      r = 1 - r;
-    } else {
-      b->strip[st] = b->rest[r];
-    }
-    for (int y = y0; y <= y1 && b->strip[st].size() >= 3; ++y) {
-      if (y < y1) {
-        split(b->strip[st], 1, y + 1.0, &b->cell, &b->strip[1 - st]);
-        st = 1 - st;
-        if (b->cell.size() >= 3) b->pieces.push_back(moments(b->cell, x, y));
-      } else {
-        b->pieces.push_back(moments(b->strip[st], x, y));
-      }
-    }
-  }
-}
-
-// Twice the signed area of a polygon.
-double signed_area2(const Polygon& p) {
-  double a2 = 0.0;
-  const std::size_t n = p.size();
-  for (std::size_t k = 0; k < n; ++k) a2 += p[k].x * p[(k + 1) % n].y - p[(k + 1) % n].x * p[k].y;
-  return a2;
 }
 
 // ---- area-weighted remapping ----
@@ -614,50 +317,6 @@ class AreaGather {
 
 // ---- lookups for pixels without a footprint ----
 
-// Bilinear lookup of an image in its layout, never mixing regions or using masked pixels.
-// Why only for slivers: a footprint is cut by the output domain (a disc's rim) only in its
-// quarters; a pixel whose part of the domain is thinner than those finds no input through them.
-class Interpolator {
- public:
-  Interpolator(const Image& image, const PixelGrid& grid) : image_(image), grid_(grid) {}
-
-  // Radiance at image point (x, y); false when no usable pixel is near.
-  bool at(double x, double y, Rgb* rgb) const {
-    int ci, cj;
-    grid_.containing(x, y, &ci, &cj);
-    const int region = grid_.region(ci, cj);
-    const double u = x - 0.5, v = y - 0.5;
-    const int i0 = static_cast<int>(std::floor(u)), j0 = static_cast<int>(std::floor(v));
-    const double fx = u - i0, fy = v - j0;
-    std::array<std::size_t, 4> idx{};
-    std::array<double, 4> w{};
-    int count = 0;
-    double total = 0.0;
-    for (int dj = 0; dj < 2; ++dj)
-      for (int di = 0; di < 2; ++di) {
-        if (!grid_.usable(i0 + di, j0 + dj, region, &idx[count])) continue;
-        w[count] = (di ? fx : 1.0 - fx) * (dj ? fy : 1.0 - fy);
-        total += w[count++];
-      }
-    if (!(total > 0.0)) {
-      if (!(grid_.solid_angle(ci, cj) > 0.0)) return false;
-      count = 1;
-      w[0] = total = 1.0;
-      idx[0] = grid_.index(ci, cj);
-    }
-    for (int c = 0; c < 3; ++c) {
-      double sum = 0.0;
-      for (int k = 0; k < count; ++k) sum += w[k] * image_.plane(c)[idx[k]];
-      (*rgb)[c] = sum / total;
-    }
-    return true;
-  }
-
- private:
-  const Image& image_;
-  const PixelGrid& grid_;
-};
-
 // The input radiance seen at the first point of output pixel (i, j) inside the output domain,
 // on grids of 8 × 8 and then 64 × 64 points; false when there is none.
 bool lookup_pixel(const Interpolator& in, const Layout& in_layout, const Layout& out_layout,
@@ -681,7 +340,7 @@ void area_gather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out
   const AreaGather gather(in, in_grid, out_grid, rotation);
   const Interpolator lookup(in, in_grid);
   const int h = out_grid.height();
-  parallel_chunks(h, row_chunk(h, workers), workers, [&](int j0, int j1) {
+  parallel_for(h, row_chunk(h, workers), workers, [&](int j0, int j1) {
     AreaGather::Scratch scratch;
     std::vector<std::array<int, 2>> missed;
     gather.rows(j0, j1, out, &scratch, &missed);
@@ -698,7 +357,7 @@ void area_gather(const Image& in, const PixelGrid& in_grid, const PixelGrid& out
 Rgb energy(const Image& image, const PixelGrid& grid, int workers) {
   const int h = grid.height(), chunk = 16;
   std::vector<Rgb> part((h + chunk - 1) / chunk, Rgb{0.0, 0.0, 0.0});
-  parallel_chunks(h, chunk, workers, [&](int j0, int j1) {
+  parallel_for(h, chunk, workers, [&](int j0, int j1) {
     Rgb& sum = part[j0 / chunk];
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i < grid.width(); ++i) {

@@ -322,7 +322,7 @@ float max_abs(const Image& img) {
   std::mutex mutex;
   float m = 0.0f;
   const std::size_t w = static_cast<std::size_t>(img.width());
-  for_each_strip(img.height(), std::max(1, Imf::globalThreadCount()), [&](int y0, int y1) {
+  parallel_row_strips(img.height(), std::max(1, Imf::globalThreadCount()), [&](int y0, int y1) {
     float local = 0.0f;
     for (int c = 0; c < 3; ++c) {
       const float* p = img.plane(c) + static_cast<std::size_t>(y0) * w;

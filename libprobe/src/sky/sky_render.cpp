@@ -141,7 +141,7 @@ SkyTruth render_sky(const Layout& layout, const SkyRenderSpec& s, Image* img) {
   // Why 2×2 below 4k: the circumsolar peak varies within a coarse pixel; above 4k the centre
   // sample is within 1e-5 of the pixel mean and costs a quarter.
   const int ss = w >= 4096 ? 1 : 2;
-  for_each_strip(h, s.threads, [&](int j0, int j1) {
+  parallel_row_strips(h, s.threads, [&](int j0, int j1) {
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i < w; ++i) {
         double sky = 0.0, ground = 0.0;
@@ -189,7 +189,7 @@ void apply_defects(const Layout& layout, const CaptureDefects& d, double ground_
       for (int k = 0; k < width && a < 360; ++k) skyline[a++] = height * kPi / 180.0;
     }
   }
-  for_each_strip(h, 0, [&](int j0, int j1) {
+  parallel_row_strips(h, 0, [&](int j0, int j1) {
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i < w; ++i) {
         Vec3 dir;

@@ -149,10 +149,10 @@ void luminance_map(const Image& img, const Layout& layout, const std::array<doub
                    int threads, LuminanceMap* map) {
   map->width = 0;  // force a fresh map
   resize_map(layout, map);
-  constexpr int kRows = 64;  // strips of the sums, independent of for_each_strip's
+  constexpr int kRows = 64;  // rows a strip of the sums: fixed, so the sums do not depend on threads
   std::vector<Sums> strips((layout.height() + kRows - 1) / kRows);
   const std::size_t w = static_cast<std::size_t>(img.width());
-  for_each_strip(static_cast<int>(strips.size()), threads, [&](int s0, int s1) {
+  parallel_for(static_cast<int>(strips.size()), 1, threads, [&](int s0, int s1) {
     for (int s = s0; s < s1; ++s) {
       const int j0 = s * kRows, j1 = std::min(layout.height(), j0 + kRows);
       const std::size_t off = static_cast<std::size_t>(j0) * w;

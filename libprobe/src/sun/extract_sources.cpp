@@ -51,7 +51,7 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
   // Peaks: every pixel above its segment's threshold, brightest first.
   std::vector<std::pair<float, std::int64_t>> peaks;
   std::mutex mutex;
-  for_each_strip(map.height, o.threads, [&](int j0, int j1) {
+  parallel_row_strips(map.height, o.threads, [&](int j0, int j1) {
     std::vector<std::pair<float, std::int64_t>> local;
     for (int j = j0; j < j1; ++j) {
       const std::size_t off = static_cast<std::size_t>(j) * map.width;
