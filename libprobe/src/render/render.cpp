@@ -3,213 +3,30 @@
 
 #include "probe/core/error.h"
 #include "probe/core/limits.h"
-#include "probe/photometry/lights.h"
 #include "probe/core/math.h"
+#include "probe/photometry/lights.h"
+
+#include "core/parallel.h"
+#include "render/materials.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
-#include <thread>
 
 namespace probe {
 
 namespace {
 
+using namespace render_detail;
+
 constexpr double kEps = 1e-7;
 const Vec3 kCentre(0, 1, 0);
-
-// splitmix64 as a sequential generator: one independent stream per pixel, seeded from the
-// pixel index and the seed, so images do not depend on thread scheduling.
-struct Rng {
-  std::uint64_t s;
-  explicit Rng(std::uint64_t seed) : s(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
-
-std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t index) {
-  Rng r(seed * 0xD1B54A32D192ED03ull ^ (index + 0x8CB92BA72F3D8DD7ull));
-  r.next();
-  return r.next();
-}
 
 struct Hit {
   double t = 0;
   Vec3 p, n;
   int sphere = -1;  // index, or −1 for the ground
-};
-
-// Orthonormal frame around n.
-void frame(const Vec3& n, Vec3* t, Vec3* b) {
-  const Vec3 a = std::abs(n.x) > 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
-  *t = n.cross(a).normalized();
-  *b = n.cross(*t);
-}
-
-Vec3 reflect(const Vec3& v, const Vec3& n) { return n * (2 * n.dot(v)) - v; }  // v away from surface
-
-using Rgb = std::array<double, 3>;
-
-Rgb grey(double v) { return {v, v, v}; }
-bool positive(const Rgb& c) { return c[0] > 0 || c[1] > 0 || c[2] > 0; }
-
-struct Material {
-  MaterialKind kind = MaterialKind::kLambert;
-  double albedo = 0.8;
-  double alpha = 0.3;
-  double ior = 1.5;
-  const BrdfTable* table = nullptr;
-  const BrdfSampler* table_sampler = nullptr;
-
-  bool delta() const { return kind == MaterialKind::kMirror; }
-
-  double ggx_d(double cos_h) const {
-    const double a2 = alpha * alpha, c2 = cos_h * cos_h;
-    const double den = c2 * (a2 - 1) + 1;
-    return a2 / (kPi * den * den);
-  }
-  // Smith's masking of a direction at cosine c (> 0) to the normal.
-  double ggx_g1(double c) const {
-    const double a2 = alpha * alpha;
-    return 2 * c / (c + std::sqrt(a2 + (1 - a2) * c * c));
-  }
-  double schlick(double c) const {
-    const double m = 1 - std::clamp(c, 0.0, 1.0);
-    return albedo + (1 - albedo) * m * m * m * m * m;
-  }
-  // A microfacet normal about n drawn from D(h) (n·h), the GGX importance sampling.
-  Vec3 ggx_normal(const Vec3& n, double u1, double u2, double* cos_h) const {
-    Vec3 t, b;
-    frame(n, &t, &b);
-    const double a2 = alpha * alpha, phi = 2 * kPi * u2;
-    *cos_h = std::sqrt((1 - u1) / (1 + (a2 - 1) * u1));
-    const double sin_h = std::sqrt(std::max(0.0, 1 - *cos_h * *cos_h));
-    return t * (sin_h * std::cos(phi)) + b * (sin_h * std::sin(phi)) + n * *cos_h;
-  }
-  // The media of a dielectric: wo's (the sphere's when inside) and the other side's.
-  void media(bool inside, double* eta_o, double* eta_t) const {
-    *eta_o = inside ? ior : 1.0;
-    *eta_t = inside ? 1.0 : ior;
-  }
-
-  // f · |cos θi| and the solid-angle pdf of sampling wi; n faces wo; wo, wi unit, away from the
-  // surface; inside: wo is inside the sphere (dielectric only).
-  void eval(const Vec3& n, const Vec3& wo, const Vec3& wi, bool inside, Rgb* f_cos, double* pdf) const {
-    *f_cos = grey(0);
-    *pdf = 0;
-    const double ci = n.dot(wi), co = n.dot(wo);
-    if (co <= 0) return;
-    if (kind == MaterialKind::kDielectric) return eval_dielectric(n, wo, wi, inside, ci, co, f_cos, pdf);
-    if (ci <= 0) return;
-    if (kind == MaterialKind::kLambert) {
-      *f_cos = grey(albedo / kPi * ci);
-      *pdf = ci / kPi;
-    } else if (kind == MaterialKind::kTable) {
-      double sg, th, ph;
-      brdf_coordinates(n, wi, wo, &sg, &th, &ph);
-      const Rgb b = table->eval(sg, th, ph);
-      for (int c = 0; c < 3; ++c) (*f_cos)[c] = b[c] / kPi * ci;
-      *pdf = table_sampler->pdf(n, wo, wi);
-    } else if (kind == MaterialKind::kGgx) {
-      const Vec3 h = (wi + wo).normalized();
-      const double ch = n.dot(h), oh = wo.dot(h);
-      if (ch <= 0 || oh <= 0) return;
-      const double d = ggx_d(ch);
-      *f_cos = grey(schlick(wi.dot(h)) * d * ggx_g1(ci) * ggx_g1(co) / (4 * co));
-      *pdf = d * ch / (4 * oh);
-    }
-  }
-
-  // Rough dielectric (Walter, Marschner, Li & Torrance 2007): reflection with the exact Fresnel
-  // term, and refraction into the other medium with its (η_o / η_t)² radiance scaling; sampled
-  // by D(h) (n·h), then reflect with probability F, else refract.
-  void eval_dielectric(const Vec3& n, const Vec3& wo, const Vec3& wi, bool inside, double ci, double co, Rgb* f_cos,
-                       double* pdf) const {
-    if (ci == 0) return;
-    double eo, et;
-    media(inside, &eo, &et);
-    if (ci > 0) {
-      const Vec3 h = (wi + wo).normalized();
-      const double ch = n.dot(h), oh = wo.dot(h);
-      if (ch <= 0 || oh <= 0) return;
-      const double f = fresnel_dielectric(oh, eo, et), d = ggx_d(ch);
-      *f_cos = grey(f * d * ggx_g1(ci) * ggx_g1(co) / (4 * co));
-      *pdf = f * d * ch / (4 * oh);
-      return;
-    }
-    Vec3 h = wo * eo + wi * et;  // the generalised half vector (Walter eq. 16), up to sign
-    if (!(h.length() > 1e-12)) return;
-    h.normalize();
-    if (n.dot(h) < 0) h = -h;
-    const double ch = n.dot(h), oh = wo.dot(h), ih = wi.dot(h);
-    if (ch <= 0 || oh <= 0 || ih >= 0) return;  // each direction on its own side of the microfacet
-    const double f = fresnel_dielectric(oh, eo, et), d = ggx_d(ch), g = ggx_g1(co) * ggx_g1(-ci);
-    const double den = eo * oh + et * ih;
-    if (!(den * den > 0)) return;
-    *f_cos = grey(-ih * oh / co * eo * eo * (1 - f) * g * d / (den * den));
-    *pdf = (1 - f) * d * ch * et * et * -ih / (den * den);  // D(h)(n·h) |dω_h / dω_i|
-  }
-
-  // Samples wi; returns the weight f · |cos| / pdf (0: absorbed).
-  Rgb sample(const Vec3& n, const Vec3& wo, bool inside, Rng& rng, Vec3* wi, double* pdf) const {
-    const double u1 = rng.uniform(), u2 = rng.uniform();
-    *pdf = 0;
-    if (kind == MaterialKind::kTable) {
-      if (n.dot(wo) <= 0 || !table_sampler->sample(n, wo, u1, u2, wi)) return grey(0);
-      Rgb fc;
-      eval(n, wo, *wi, inside, &fc, pdf);
-      if (!(*pdf > 0)) return grey(0);
-      return {fc[0] / *pdf, fc[1] / *pdf, fc[2] / *pdf};
-    }
-    if (kind == MaterialKind::kLambert) {
-      Vec3 t, b;
-      frame(n, &t, &b);
-      const double phi = 2 * kPi * u2;
-      const double r = std::sqrt(u1), z = std::sqrt(std::max(0.0, 1 - u1));
-      *wi = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * z;
-      *pdf = z / kPi;
-      if (!(z > 0) || n.dot(wo) <= 0) return grey(0);
-      return grey(albedo);
-    }
-    if (kind == MaterialKind::kMirror) {
-      *wi = reflect(wo, n);
-      return grey(albedo);
-    }
-    double cos_h;
-    const Vec3 h = ggx_normal(n, u1, u2, &cos_h);
-    const double oh = wo.dot(h), co = n.dot(wo);
-    if (oh <= 0 || co <= 0) return grey(0);
-    if (kind == MaterialKind::kGgx) {
-      *wi = reflect(wo, h);
-      const double ci = n.dot(*wi);
-      if (ci <= 0) return grey(0);
-      *pdf = ggx_d(cos_h) * cos_h / (4 * oh);
-      return grey(schlick(wi->dot(h)) * ggx_g1(ci) * ggx_g1(co) * oh / (co * cos_h));
-    }
-    double eo, et;
-    media(inside, &eo, &et);
-    const double f = fresnel_dielectric(oh, eo, et);
-    if (rng.uniform() < f) {
-      *wi = reflect(wo, h);
-      const double ci = n.dot(*wi);
-      if (ci <= 0) return grey(0);
-      *pdf = f * ggx_d(cos_h) * cos_h / (4 * oh);
-      return grey(ggx_g1(ci) * ggx_g1(co) * oh / (co * cos_h));
-    }
-    const double eta = eo / et, cos_t = std::sqrt(std::max(0.0, 1 - eta * eta * (1 - oh * oh)));
-    *wi = (h * (eta * oh - cos_t) - wo * eta).normalized();
-    const double ci = n.dot(*wi), ih = wi->dot(h);
-    if (ci >= 0 || ih >= 0) return grey(0);
-    const double den = eo * oh + et * ih;
-    *pdf = (1 - f) * ggx_d(cos_h) * cos_h * et * et * -ih / (den * den);
-    return grey(ggx_g1(co) * ggx_g1(-ci) * oh * eo * eo / (co * cos_h * et * et));
-  }
 };
 
 // A light's disk (radius > 0): cos r, its solid angle, and L_disk / E = 1 / (π sin² r).
@@ -218,24 +35,6 @@ struct Cone {
 };
 
 }  // namespace
-
-MaterialKind parse_material(const std::string& name) {
-  if (name == "lambert") return MaterialKind::kLambert;
-  if (name == "mirror") return MaterialKind::kMirror;
-  if (name == "ggx") return MaterialKind::kGgx;
-  if (name == "dielectric") return MaterialKind::kDielectric;
-  throw UsageError("unknown material \"" + name + "\" (lambert, mirror, ggx, dielectric)");
-}
-
-double fresnel_dielectric(double cos_i, double eta_i, double eta_t) {
-  cos_i = std::clamp(cos_i, 0.0, 1.0);
-  const double sin_t2 = (eta_i / eta_t) * (eta_i / eta_t) * (1 - cos_i * cos_i);
-  if (sin_t2 >= 1) return 1;
-  const double cos_t = std::sqrt(1 - sin_t2);
-  const double rs = (eta_i * cos_i - eta_t * cos_t) / (eta_i * cos_i + eta_t * cos_t);
-  const double rp = (eta_t * cos_i - eta_i * cos_t) / (eta_t * cos_i + eta_i * cos_t);
-  return (rs * rs + rp * rp) / 2;
-}
 
 void check_settings(const RenderSettings& s) {
   auto need = [](bool ok, const std::string& what) {
@@ -504,35 +303,28 @@ Image Scene::render(const std::function<void(int, int)>& progress) const {
   right = right.length() < 1e-9 ? Vec3(1, 0, 0) : right.normalized();
   const Vec3 up = right.cross(fwd);
   const double th = std::tan(s.fov_deg * kPi / 360), aspect = static_cast<double>(s.width) / s.height;
-  std::atomic<int> next_row{0}, done{0};
+  std::atomic<int> done{0};
   std::mutex mu;
-  auto work = [&] {
-    for (int y; (y = next_row.fetch_add(1)) < s.height;) {
-      for (int x = 0; x < s.width; ++x) {
-        Rng rng(mix_seed(s.seed, static_cast<std::uint64_t>(y) * s.width + x));
-        std::array<double, 3> sum{0, 0, 0};
-        for (int k = 0; k < s.spp; ++k) {
-          const double ox = s.jitter ? rng.uniform() : 0.5, oy = s.jitter ? rng.uniform() : 0.5;
-          const double sx = (2 * (x + ox) / s.width - 1) * th * aspect, sy = (1 - 2 * (y + oy) / s.height) * th;
-          const Vec3 d = (fwd + right * sx + up * sy).normalized();
-          const auto L = impl_->camera_sample(cam, d, rng);
-          for (int c = 0; c < 3; ++c) sum[c] += L[c];
-        }
-        for (int c = 0; c < 3; ++c) out.at(c, x, y) = static_cast<float>(sum[c] / s.spp);
+  // Why one row at a time: a row's cost varies with what it sees (sphere, ground or sky).
+  parallel_for(s.height, 1, s.threads, [&](int y, int) {
+    for (int x = 0; x < s.width; ++x) {
+      Rng rng(mix_seed(s.seed, static_cast<std::uint64_t>(y) * s.width + x));
+      std::array<double, 3> sum{0, 0, 0};
+      for (int k = 0; k < s.spp; ++k) {
+        const double ox = s.jitter ? rng.uniform() : 0.5, oy = s.jitter ? rng.uniform() : 0.5;
+        const double sx = (2 * (x + ox) / s.width - 1) * th * aspect, sy = (1 - 2 * (y + oy) / s.height) * th;
+        const Vec3 d = (fwd + right * sx + up * sy).normalized();
+        const auto L = impl_->camera_sample(cam, d, rng);
+        for (int c = 0; c < 3; ++c) sum[c] += L[c];
       }
-      const int dn = done.fetch_add(1) + 1;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(mu);
-        progress(dn, s.height);
-      }
+      for (int c = 0; c < 3; ++c) out.at(c, x, y) = static_cast<float>(sum[c] / s.spp);
     }
-  };
-  int nt = s.threads > 0 ? s.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  nt = std::min(nt, s.height);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+    const int dn = done.fetch_add(1) + 1;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(mu);
+      progress(dn, s.height);
+    }
+  });
   return out;
 }
 
