@@ -21,11 +21,12 @@ void parallel_for(int count, int chunk, int threads, const std::function<void(in
 void parallel_row_strips(int height, int threads, const std::function<void(int y0, int y1)>& fn);
 
 // Runs fn(t) for t = 0 … team − 1 at the same time, t = 0 on the calling thread and the others
-// on helper threads, for team = min(threads, wanted) threads (threads 0: one per core); returns
-// when all have returned. When the system has no thread to spare, the team is smaller (at least
-// the calling thread): fn must share its work out dynamically, so fewer members still do it all.
-// fn must not throw (a helper's exception would end the process): members catch their own.
-// Returns the team size that ran.
+// on helper threads, for team = min(worker_count(threads), wanted) members; returns the team
+// size once all members have returned. When the system has no thread to spare the team is
+// smaller (at least the calling thread), so members must share the work out dynamically, or the
+// caller must finish what a missing member would have done. The first exception a member throws
+// is rethrown after all have returned; the others are not stopped by it (their shared state
+// should tell them).
 int run_team(int threads, int wanted, const std::function<void(int t)>& fn);
 
 }  // namespace probe

@@ -5,6 +5,8 @@
 
 #include "probe/core/error.h"
 
+#include "core/parallel.h"
+
 #include <ImfThreading.h>
 #include <Imath/half.h>
 #include <libdeflate.h>
@@ -16,8 +18,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
-#include <system_error>
-#include <thread>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -352,7 +352,7 @@ void ExrCoreReader::read_rows(int n, float* r, float* g, float* b) {
       const int c = next_chunk++;
       if (c > last_chunk) return;
       bool ok = false;
-      try {  // an exception must not escape a helper thread (std::terminate)
+      try {  // a failure is kept with its row, so that the topmost one is reported
         ok = decode_chunk(wk, c, n, planes);
       } catch (const std::exception& e) {
         wk.error = e.what();
@@ -366,17 +366,8 @@ void ExrCoreReader::read_rows(int n, float* r, float* g, float* b) {
   };
   const int threads = std::min<int>(static_cast<int>(workers_.size()), chunks);
   for (auto& wk : workers_) wk->error_row = -1;
-  std::vector<std::thread> helpers;
-  helpers.reserve(threads);
-  for (int t = 1; t < threads; ++t) {
-    try {
-      helpers.emplace_back(work, std::ref(*workers_[t]));
-    } catch (const std::system_error&) {
-      break;  // no thread to spare: the threads we have take the remaining chunks
-    }
-  }
-  work(*workers_[0]);
-  for (auto& t : helpers) t.join();
+  // Fewer members than threads (no thread to spare) take the remaining chunks.
+  run_team(threads, threads, [&](int t) { work(*workers_[t]); });
 
   if (failed) {
     // The topmost failure, so the message does not depend on thread timing.

@@ -3,6 +3,8 @@
 
 #include "probe/core/error.h"
 
+#include "core/parallel.h"
+
 #include <ImfThreading.h>
 #include <Imath/half.h>
 #include <libdeflate.h>
@@ -20,8 +22,6 @@
 #include <functional>
 #include <memory>
 #include <mutex>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #ifdef __SSE2__
@@ -275,7 +275,7 @@ void ChunkWriter::encode(Encoder& enc, int c, Slot& slot) const {
 // otherwise claim and compress the next chunk if the window has room, otherwise wait. The
 // window (slots_.size() chunks beyond the last written one) bounds memory.
 void ChunkWriter::work(Encoder& enc) {
-  try {  // nothing may escape: on a helper thread it would be std::terminate
+  try {  // a failure must reach the others, or they would wait for its chunk forever
     work_loop(enc);
   } catch (...) {
     std::lock_guard<std::mutex> lock(mutex_);  // work_loop's lock is released by the unwinding
@@ -359,17 +359,9 @@ void ChunkWriter::run(exr_context_t ctx, int part, int level, int threads,
     if (!encoders.back()->deflater)
       throw IoError(kExitIo, path_, "cannot allocate a libdeflate compressor");
   }
-  std::vector<std::thread> helpers;
-  helpers.reserve(static_cast<std::size_t>(threads));  // then only thread creation can throw
-  for (int t = 1; t < threads; ++t) {
-    try {
-      helpers.emplace_back([this, &encoders, t] { work(*encoders[t]); });
-    } catch (const std::system_error&) {
-      break;  // no thread to spare: the threads we have do all the chunks
-    }
-  }
-  work(*encoders[0]);
-  for (auto& h : helpers) h.join();
+  // Fewer members than threads (no thread to spare) still write every chunk: each claims the
+  // next one.
+  run_team(threads, threads, [this, &encoders](int t) { work(*encoders[t]); });
   if (failure_) std::rethrow_exception(failure_);
 }
 
