@@ -17,7 +17,8 @@ namespace probe::render_detail {
 
 using Rgb = std::array<double, 3>;
 
-// splitmix64 as a sequential generator: one independent stream per pixel, seeded from the
+// splitmix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number generators", OOPSLA
+// 2014) as a sequential generator: one independent stream per pixel, seeded from the
 // pixel index and the seed, so images do not depend on thread scheduling.
 struct Rng {
   std::uint64_t s;
