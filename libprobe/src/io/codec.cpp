@@ -1,7 +1,9 @@
 #include "probe/io/codec.h"
 
+#include "core/parallel.h"
+
 #include <algorithm>
-#include <future>
+#include <exception>
 #include <vector>
 
 namespace probe {
@@ -39,19 +41,25 @@ void for_each_strip(RowSource& src,
   int cur = 0;
   while (buf[cur].n > 0) {
     Buffer& next = buf[1 - cur];
-    std::future<void> pending;
-    if (src.next_row() < src.height()) {
-      pending = std::async(std::launch::async, fill, std::ref(next));
-    } else {
-      next.n = 0;
-    }
-    try {
-      fn(buf[cur].y0, buf[cur].n, buf[cur].r.data(), buf[cur].g.data(), buf[cur].b.data());
-    } catch (...) {
-      if (pending.valid()) pending.wait();  // never leave the reader running on freed buffers
-      throw;
-    }
-    if (pending.valid()) pending.get();
+    const bool more = src.next_row() < src.height();
+    if (!more) next.n = 0;
+    // Member 1 reads the next strip while member 0 hands this one to fn; with no second thread
+    // to be had, the read follows. fn's failure is the one reported when both fail.
+    std::exception_ptr fn_failure, fill_failure;
+    const int team = run_team(2, more ? 2 : 1, [&](int t) {
+      try {
+        if (t == 1) {
+          fill(next);
+        } else {
+          fn(buf[cur].y0, buf[cur].n, buf[cur].r.data(), buf[cur].g.data(), buf[cur].b.data());
+        }
+      } catch (...) {
+        (t == 1 ? fill_failure : fn_failure) = std::current_exception();
+      }
+    });
+    if (fn_failure) std::rethrow_exception(fn_failure);
+    if (more && team < 2) fill(next);
+    if (fill_failure) std::rethrow_exception(fill_failure);
     cur = 1 - cur;
   }
 }

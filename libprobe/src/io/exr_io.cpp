@@ -34,7 +34,6 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
-#include <thread>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -407,8 +406,7 @@ bool looks_like_exr(const unsigned char* head, std::size_t n) {
 }
 
 void set_exr_threads(int threads) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  Imf::setGlobalThreadCount(threads);
+  Imf::setGlobalThreadCount(worker_count(threads));
 }
 
 std::unique_ptr<RowSource> open_exr(const std::string& path, int part) {
