@@ -1,7 +1,6 @@
 #include "io/exr_core_reader.h"
 #include "io/exr_core_common.h"
-
-#include "probe/io/exr_io.h"
+#include "io/exr_strip.h"
 
 #include "probe/core/error.h"
 

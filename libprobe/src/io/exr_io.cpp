@@ -3,6 +3,7 @@
 #include "probe/core/error.h"
 #include "io/exr_core_reader.h"
 #include "io/exr_core_writer.h"
+#include "io/exr_strip.h"
 #include "core/parallel.h"
 
 #include <Iex.h>
@@ -378,13 +379,6 @@ void add_attributes(const ImageMeta& meta, Imf::Header* h) {
 }
 
 }  // namespace
-
-int exr_strip_rows(int block, int width) {
-  constexpr double kMaxStripBytes = 24.0 * 1024 * 1024;
-  const int by_bytes = static_cast<int>(kMaxStripBytes / (12.0 * std::max(1, width)));
-  const int cap = std::max(block, by_bytes / block * block);
-  return std::min(std::max(64, 8 * block), cap);
-}
 
 bool exr_compression_exact(const std::string& compression, const std::string& pixel_type) {
   if (compression == "none" || compression == "rle" || compression == "zips" || compression == "zip" ||

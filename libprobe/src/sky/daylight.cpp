@@ -4,6 +4,8 @@
 #include "probe/core/error.h"
 #include "probe/core/math.h"
 
+#include "sky/solar_altitude.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -43,34 +45,11 @@ SkyConstants constants(IesSky sky) {
   return {};
 }
 
-void check_altitude(double alpha) {
-  if (!(alpha >= 0.0 && alpha <= kPi / 2 + 1e-12)) {
-    throw UsageError("daylight: the solar altitude must be within 0-90 deg, got " +
-                     std::to_string(alpha / kDeg) + " deg");
-  }
-}
-
 }  // namespace
 
 double extraterrestrial_illuminance_lux(std::optional<int> day_of_year) {
   if (!day_of_year) return kIesSolarIlluminanceLux;
   return kIesSolarIlluminanceLux * (1.0 + 0.034 * std::cos(2.0 * kPi * (*day_of_year - 2) / 365.0));
-}
-
-double relative_air_mass(double solar_altitude_rad, AirMassModel model) {
-  check_altitude(solar_altitude_rad);
-  const double alpha = std::min(solar_altitude_rad, kPi / 2);
-  const double zenith_deg = 90.0 - alpha / kDeg;
-  switch (model) {
-    case AirMassModel::kSecant: return 1.0 / std::sin(alpha);
-    case AirMassModel::kKastenYoung1989:
-      // Source: Kasten & Young 1989 (pvlib get_relative_airmass 'kastenyoung1989').
-      return 1.0 / (std::cos(zenith_deg * kDeg) + 0.50572 * std::pow(96.07995 - zenith_deg, -1.6364));
-    case AirMassModel::kKasten1966:
-      // Source: Kasten 1966 (Radiance gendaylit.c air_mass(), gendaymtx.c CalcAirMass).
-      return 1.0 / (std::cos(zenith_deg * kDeg) + 0.15 * std::pow(93.885 - zenith_deg, -1.253));
-  }
-  return 0;
 }
 
 double ies_direct_normal_lux(IesSky sky, double solar_altitude_rad, const DaylightOptions& options) {
@@ -81,14 +60,14 @@ double ies_direct_normal_lux(IesSky sky, double solar_altitude_rad, const Daylig
 }
 
 double ies_sky_horizontal_lux(IesSky sky, double solar_altitude_rad) {
-  check_altitude(solar_altitude_rad);
+  check_solar_altitude(solar_altitude_rad);
   const SkyConstants k = constants(sky);
   const double s = std::sin(std::min(solar_altitude_rad, kPi / 2));
   return 1000.0 * (k.a_klx + k.b_klx * std::pow(s, k.c));
 }
 
 double ies_zenith_ratio_fl_per_fc(IesSky sky, double solar_altitude_rad) {
-  check_altitude(solar_altitude_rad);
+  check_solar_altitude(solar_altitude_rad);
   if (sky == IesSky::kOvercast) return kOvercastZenithRatio;
   const auto& table = sky == IesSky::kClear ? kClearZenithRatio : kPartlyCloudyZenithRatio;
   // Index 0 is 90°, index 18 is 0°.
@@ -127,7 +106,7 @@ IesDaylight ies_daylight(IesSky sky, double solar_altitude_rad, const DaylightOp
 }
 
 GenskyClearDaylight gensky_clear_daylight(double solar_altitude_rad, double turbidity) {
-  check_altitude(solar_altitude_rad);
+  check_solar_altitude(solar_altitude_rad);
   GenskyClearDaylight g;
   // Source: gensky.c computesky(): "sun too close to zenith, reducing altitude to 87 degrees".
   g.solar_altitude_rad = std::min(solar_altitude_rad, 87.0 * kDeg);

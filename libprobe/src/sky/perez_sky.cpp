@@ -4,7 +4,7 @@
 // Perez, Seals & Michalsky 1993 and Perez et al. 1990 (reference/sky-and-sun.md §7).
 #include "probe/sky/perez_sky.h"
 
-#include "probe/sky/daylight.h"
+#include "probe/sky/air_mass.h"
 #include "probe/core/error.h"
 #include "probe/core/math.h"
 

@@ -1,6 +1,6 @@
 // Sky specifications: the CIE S 011 standard types, the names the tools accept, and their
 // parser (reference/sky-and-sun.md §1.2 for the table).
-#include "probe/sky/sky_model.h"
+#include "probe/sky/sky_spec.h"
 
 #include "probe/core/error.h"
 

@@ -100,21 +100,12 @@ TEST(Daylight, RuleOfThumbAltitudesOfSection5) {
   EXPECT_EQ(ies_sun_sky_ratio(IesSky::kOvercast, 40 * kDeg), 0.0);  // no direct sun
 }
 
-TEST(Daylight, ExtraterrestrialIlluminanceAndAirMass) {
+TEST(Daylight, ExtraterrestrialIlluminance) {
   // RP-21 eq. (15): extremes 127.5 × (1 ± 0.034) klx at J = 2 and J = 2 + 365/2.
   EXPECT_DOUBLE_EQ(extraterrestrial_illuminance_lux(), 127500.0);
   EXPECT_NEAR(extraterrestrial_illuminance_lux(2), 127500.0 * 1.034, 1e-9);
   EXPECT_NEAR(extraterrestrial_illuminance_lux(184), 127500.0 * 0.966, 5.0);  // ½ day off the minimum
-  // Secant: exact. Kasten–Young at the zenith: 1/(1 + 0.50572 × 96.07995^−1.6364) = 0.99971.
-  EXPECT_NEAR(relative_air_mass(30 * kDeg, AirMassModel::kSecant), 2.0, 1e-15);
-  EXPECT_NEAR(relative_air_mass(90 * kDeg, AirMassModel::kKastenYoung1989), 0.99971, 1e-5);
-  // At the horizon both Kasten forms stay finite: 6.07995^1.6364 / 0.50572 = 37.92 and
-  // 3.885^1.253 / 0.15 = 36.51 (to the 2 decimals shown).
-  EXPECT_NEAR(relative_air_mass(0.0, AirMassModel::kKastenYoung1989), 37.92, 0.005);
-  EXPECT_NEAR(relative_air_mass(0.0, AirMassModel::kKasten1966), 36.51, 0.005);
-  EXPECT_TRUE(std::isinf(relative_air_mass(0.0, AirMassModel::kSecant)));
   EXPECT_EQ(ies_direct_normal_lux(IesSky::kClear, 0.0), 0.0);
-  EXPECT_THROW(relative_air_mass(-0.01, AirMassModel::kSecant), UsageError);
   EXPECT_THROW(ies_sky_horizontal_lux(IesSky::kClear, 1.6), UsageError);
 }
 

@@ -27,11 +27,6 @@ std::unique_ptr<RowSource> open_exr(const std::string& path, int part = -1);
 std::vector<std::string> write_exr(const std::string& path, const Image& img,
                                    const WriteOptions& opt);
 
-// Rows per strip for a file of this width and compression block height: eight blocks so
-// OpenEXR's threads have work, at least 64 rows, but at most ~24 MB of float RGB per strip
-// (whole blocks) so a double-buffered pass over a 16k probe stays under 100 MB.
-int exr_strip_rows(int lines_per_block, int width);
-
 // True when an EXR sample of pixel_type ("half" or "float") written with this compression (the
 // names of WriteOptions::compression) decodes bit for bit to what was written: none, rle, zips,
 // zip and piz always; pxr24 for half (it rounds float to 24 bits); b44 and b44a for float (they

@@ -3,6 +3,7 @@
 // luminance (reference/sky-and-sun.md §4, §5, §11). Angles in radians, illuminance in lux.
 #pragma once
 
+#include "probe/sky/air_mass.h"
 #include "probe/sky/sky_model.h"
 
 #include <optional>
@@ -16,16 +17,6 @@ inline constexpr double kIesSolarIlluminanceLux = 127500.0;
 // Extraterrestrial normal illuminance (lx), RP-21 eq. (15): E_sc [1 + 0.034 cos(2π(J − 2)/365)]
 // for day of year J (1…366), or E_sc itself (mean Earth–Sun distance) without one.
 double extraterrestrial_illuminance_lux(std::optional<int> day_of_year = std::nullopt);
-
-enum class AirMassModel {
-  kSecant,           // m = 1 / sin α, RP-21 eq. (16)
-  kKastenYoung1989,  // m = 1 / [cos Z + 0.50572 (96.07995° − Z)^−1.6364], Z apparent, degrees
-  kKasten1966,       // m = 1 / [cos Z + 0.15 (93.885° − Z)^−1.253] (gendaylit, Perez)
-};
-
-// Relative optical air mass at solar altitude α (radians, 0…π/2). The secant is infinite at
-// α = 0; the Kasten forms stay finite there (37.92 and 36.51).
-double relative_air_mass(double solar_altitude_rad, AirMassModel model);
 
 // The three RP-21 sky conditions.
 enum class IesSky { kClear, kPartlyCloudy, kOvercast };

@@ -3,7 +3,7 @@
 // a…e from (ε, Δ, solar zenith), with Radiance gendaylit's clamps (reference/sky-and-sun.md §7).
 #pragma once
 
-#include "probe/sky/sky_model.h"
+#include "probe/sky/sky_spec.h"
 
 #include <array>
 
