@@ -121,9 +121,9 @@ struct Scene::Impl {
     }
     ground_mat.kind = MaterialKind::kLambert;
     ground_mat.albedo = s.ground_albedo;
-    for (const RenderLight& l : lights) {
+    for (const RenderLight& light : lights) {
       Cone c;
-      const double r = (s.sun_radius_deg > 0 ? s.sun_radius_deg : l.radius_deg) * kPi / 180;
+      const double r = (s.sun_radius_deg > 0 ? s.sun_radius_deg : light.radius_deg) * kPi / 180;
       if (r > 0) {
         c.cos_r = std::cos(r);
         c.omega = 2 * kPi * (1 - c.cos_r);
