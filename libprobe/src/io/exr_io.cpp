@@ -3,6 +3,7 @@
 #include "probe/core/error.h"
 #include "io/exr_core_reader.h"
 #include "io/exr_core_writer.h"
+#include "io/exr_strip.h"
 #include "core/parallel.h"
 
 #include <Iex.h>
@@ -34,7 +35,6 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
-#include <thread>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -322,7 +322,7 @@ float max_abs(const Image& img) {
   std::mutex mutex;
   float m = 0.0f;
   const std::size_t w = static_cast<std::size_t>(img.width());
-  for_each_strip(img.height(), std::max(1, Imf::globalThreadCount()), [&](int y0, int y1) {
+  parallel_row_strips(img.height(), std::max(1, Imf::globalThreadCount()), [&](int y0, int y1) {
     float local = 0.0f;
     for (int c = 0; c < 3; ++c) {
       const float* p = img.plane(c) + static_cast<std::size_t>(y0) * w;
@@ -380,13 +380,6 @@ void add_attributes(const ImageMeta& meta, Imf::Header* h) {
 
 }  // namespace
 
-int exr_strip_rows(int block, int width) {
-  constexpr double kMaxStripBytes = 24.0 * 1024 * 1024;
-  const int by_bytes = static_cast<int>(kMaxStripBytes / (12.0 * std::max(1, width)));
-  const int cap = std::max(block, by_bytes / block * block);
-  return std::min(std::max(64, 8 * block), cap);
-}
-
 bool exr_compression_exact(const std::string& compression, const std::string& pixel_type) {
   if (compression == "none" || compression == "rle" || compression == "zips" || compression == "zip" ||
       compression == "piz")
@@ -407,8 +400,7 @@ bool looks_like_exr(const unsigned char* head, std::size_t n) {
 }
 
 void set_exr_threads(int threads) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  Imf::setGlobalThreadCount(threads);
+  Imf::setGlobalThreadCount(worker_count(threads));
 }
 
 std::unique_ptr<RowSource> open_exr(const std::string& path, int part) {

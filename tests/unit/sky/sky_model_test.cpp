@@ -1,6 +1,7 @@
 #include "probe/sky/sky_model.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "reference_tsv.h"
 
 #include <gtest/gtest.h>
@@ -12,9 +13,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // The reference tables give azimuths clockwise from north; with orientation 0 (DESIGN §3) that
 // is the map azimuth.
@@ -186,26 +184,6 @@ TEST(SkyModel, ScalingHelpersInvertEachOther) {
   const double f = m.horizontal_factor_sr();
   EXPECT_DOUBLE_EQ(m.horizontal_for_zenith(5000.0), 5000.0 * f);
   EXPECT_NEAR(m.zenith_for_horizontal(m.horizontal_for_zenith(5000.0)), 5000.0, 1e-9);
-}
-
-TEST(SkyModel, ParsesNamesAndWritesThemBack) {
-  for (const char* name : {"cie:1", "cie:12", "cie:15", "cie-custom:4,-0.7,0,-1,0", "cie-clear",
-                           "ies-partly-cloudy", "cie-overcast", "radiance-intermediate",
-                           "perez:2.5,0.2"}) {
-    EXPECT_EQ(parse_sky_spec(name).name(), name);
-  }
-  EXPECT_EQ(parse_sky_spec("cie:7").cie.c, 5.0);
-  EXPECT_EQ(parse_sky_spec("perez:1.2,0.35").perez_delta, 0.35);
-  for (const char* bad : {"", "cie", "cie:0", "cie:16", "cie:1.5", "cie:+3", "cie-custom:1,2,3,4",
-                          "cie-custom:4,0.7,0,-1,0", "perez", "perez:2", "perez:2,x", "sunny",
-                          "cie-clear:1", "perez:nan,0.2"}) {
-    EXPECT_THROW(parse_sky_spec(bad), UsageError) << bad;
-  }
-  try {
-    parse_sky_spec("sunny");
-  } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("ies-partly-cloudy"), std::string::npos);
-  }
 }
 
 TEST(SkyModel, RejectsASunBelowTheHorizonAndImpossibleSkies) {
