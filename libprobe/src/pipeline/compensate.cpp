@@ -2,6 +2,7 @@
 #include "probe/pipeline/compensate.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "probe/core/number_format.h"
 #include "probe/photometry/photometry.h"
 #include "probe/sky/daylight.h"
@@ -11,8 +12,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 void check_job(const CompensateJob& job, const Diagnostics& diag) {
   const CompensateOptions& co = job.compensate;

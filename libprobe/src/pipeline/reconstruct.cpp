@@ -2,6 +2,7 @@
 #include "probe/pipeline/reconstruct.h"
 
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "probe/core/number_format.h"
 #include "probe/io/map_write.h"
 #include "probe/photometry/photometry.h"
@@ -11,9 +12,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // The --ReportJson report (and the lights document's history entry), keys in their documented order.
 ReportJson report_of(const ReconstructJob& o, const ReconstructResult& x) {

@@ -3,13 +3,7 @@
 
 #include "probe/core/number_format.h"
 
-#include <cmath>
-
 namespace probe {
-
-double compass_azimuth_deg(double map_azimuth_deg, double orientation_deg) {
-  return std::fmod(map_azimuth_deg + orientation_deg + 720.0, 360.0);
-}
 
 void add_probe_keys(ReportJson* j, const Probe& p) {
   (*j)["layout"] = std::string(layout_name(p.layout->kind()));

@@ -8,6 +8,7 @@
 #include "probe/capture/solar_position.h"
 #include "probe/colour/colorspace.h"
 #include "probe/core/error.h"
+#include "probe/core/math.h"
 #include "probe/core/limits.h"
 #include "probe/core/number_format.h"
 #include "probe/io/image_io.h"
@@ -19,9 +20,6 @@
 
 namespace probe {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 IesSky ies_condition(const std::string& s) {
   return s == "clear" ? IesSky::kClear : s == "partly-cloudy" ? IesSky::kPartlyCloudy : IesSky::kOvercast;

@@ -1,8 +1,9 @@
 // What every tool's report says about its probe, in the same words and keys: the JSON keys of
-// the probe (layout, size, nits per unit and its rule, luminance weights, orientation), the text
-// heading, and azimuths on the compass.
+// the probe (layout, size, nits per unit and its rule, luminance weights, orientation) and the
+// text heading. (Azimuths on the compass: core/math.h's compass_azimuth_deg.)
 #pragma once
 
+#include "probe/core/math.h"
 #include "probe/probe.h"
 
 #include <nlohmann/json.hpp>
@@ -12,9 +13,6 @@
 namespace probe {
 
 using ReportJson = nlohmann::ordered_json;
-
-// A map azimuth (degrees clockwise from the map's centre) on the compass, in [0, 360).
-double compass_azimuth_deg(double map_azimuth_deg, double orientation_deg);
 
 // layout, width, height, nits_per_unit, nits_rule, luminance_weights_source, orientation_deg.
 void add_probe_keys(ReportJson* j, const Probe& p);
