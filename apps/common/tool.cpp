@@ -86,7 +86,7 @@ void add_common_options(CLI::App& app, CommonOptions& o, unsigned sets) {
   if (sets & kProbeOptions) {
     app.add_option("--layout", o.layout,
                    "Input layout: latlong, mirrorball, angular, cube-vcross, cube-hcross, "
-                   "cube-strip (default: from metadata or aspect ratio)");
+                   "cube-strip, equal-area (default: from metadata or aspect ratio)");
     app.add_option("--orientation", o.orientation_deg,
                    "Compass azimuth (degrees clockwise from north) the map centre faces "
                    "(default: file metadata, else 0)");

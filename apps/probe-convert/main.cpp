@@ -48,7 +48,7 @@ void output_size(const Options& o, const Layout& in, LayoutKind to, int* w, int*
   int latlong_width = 0;
   switch (in.kind()) {
     case LayoutKind::kLatLong: latlong_width = in.width(); break;
-    case LayoutKind::kMirrorBall: case LayoutKind::kAngular: latlong_width = 2 * in.width(); break;
+    case LayoutKind::kMirrorBall: case LayoutKind::kAngular: case LayoutKind::kEqualArea: latlong_width = 2 * in.width(); break;
     default: latlong_width = 4 * in.face_size(); break;
   }
   default_size(to, latlong_width, w, h);

@@ -20,13 +20,14 @@ struct NamedKind {
   std::string_view name;
 };
 
-constexpr std::array<NamedKind, 6> kLayoutNames{{
+constexpr std::array<NamedKind, 7> kLayoutNames{{
     {LayoutKind::kLatLong, "latlong"},
     {LayoutKind::kMirrorBall, "mirrorball"},
     {LayoutKind::kAngular, "angular"},
     {LayoutKind::kCubeVCross, "cube-vcross"},
     {LayoutKind::kCubeHCross, "cube-hcross"},
     {LayoutKind::kCubeStrip, "cube-strip"},
+    {LayoutKind::kEqualArea, "equal-area"},
 }};
 
 std::string accepted_names() {
@@ -69,6 +70,7 @@ bool size_fits(LayoutKind kind, int width, int height) {
       return width == 2 * height;
     case LayoutKind::kMirrorBall:
     case LayoutKind::kAngular:
+    case LayoutKind::kEqualArea:
       return width == height;
     default:
       return cube_face_for(kind, width, height) > 0;
@@ -81,6 +83,7 @@ std::string_view size_rule(LayoutKind kind) {
       return "width = 2 × height";
     case LayoutKind::kMirrorBall:
     case LayoutKind::kAngular:
+    case LayoutKind::kEqualArea:
       return "width = height";
     case LayoutKind::kCubeVCross:
       return "width : height = 3 : 4 (faces of width/3 pixels)";
@@ -150,6 +153,8 @@ bool Layout::direction(double x, double y, Vec3* d) const {
     case LayoutKind::kMirrorBall:
     case LayoutKind::kAngular:
       return layout_detail::disc_direction(is_angular(kind_), width_, x, y, d);
+    case LayoutKind::kEqualArea:
+      return layout_detail::equal_area_direction(width_, x, y, d);
     default:
       return layout_detail::cube_direction(kind_, face_, x, y, d);
   }
@@ -164,6 +169,9 @@ void Layout::image_point(const Vec3& d, double* x, double* y) const {
     case LayoutKind::kAngular:
       layout_detail::disc_image_point(is_angular(kind_), width_, d, x, y);
       return;
+    case LayoutKind::kEqualArea:
+      layout_detail::equal_area_image_point(width_, d, x, y);
+      return;
     default:
       layout_detail::cube_image_point(kind_, face_, d, x, y);
       return;
@@ -175,6 +183,9 @@ namespace {
 PixelWeights pixel_weights(const Layout& layout, int face, int i, int j) {
   if (is_disc(layout.kind())) {
     return layout_detail::disc_weights(is_angular(layout.kind()), layout.width(), i, j);
+  }
+  if (layout.kind() == LayoutKind::kEqualArea) {
+    return layout_detail::equal_area_weights(layout.width(), i, j);
   }
   return layout_detail::cube_weights(layout.kind(), face, i, j);
 }
@@ -216,6 +227,8 @@ void Layout::row_weights(int j, double* omega, double* up, double* down) const {
     if (down) std::fill(down, down + width_, band_down_[j]);
   } else if (is_disc(kind_)) {
     layout_detail::disc_row_weights(is_angular(kind_), width_, j, omega, up, down);
+  } else if (kind_ == LayoutKind::kEqualArea) {
+    layout_detail::equal_area_row_weights(width_, j, omega, up, down);
   } else {
     layout_detail::cube_row_weights(kind_, face_, j, omega, up, down);
   }
@@ -223,7 +236,7 @@ void Layout::row_weights(int j, double* omega, double* up, double* down) const {
 
 bool Layout::valid(int i, int j) const {
   if (!in_image(*this, i, j)) return false;
-  if (kind_ == LayoutKind::kLatLong) return true;
+  if (kind_ == LayoutKind::kLatLong || kind_ == LayoutKind::kEqualArea) return true;
   if (is_disc(kind_)) return layout_detail::disc_pixel_valid(width_, i, j);
   return layout_detail::cube_pixel_valid(kind_, face_, i, j);
 }
@@ -270,6 +283,7 @@ void default_size(LayoutKind kind, int latlong_width, int* width, int* height) {
       return;
     case LayoutKind::kMirrorBall:
     case LayoutKind::kAngular:
+    case LayoutKind::kEqualArea:
       *width = half;
       *height = half;
       return;

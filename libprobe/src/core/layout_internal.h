@@ -1,6 +1,6 @@
 // Private to libprobe: the per-family pieces behind probe::Layout (layout.h). Each family lives
 // in its own file: layout_latlong.cpp, layout_disc.cpp (+ layout_ball.cpp, layout_angular.cpp),
-// layout_cube.cpp. All weights are in steradians.
+// layout_cube.cpp, layout_equal_area.cpp. All weights are in steradians.
 #pragma once
 
 #include "probe/core/layout.h"
@@ -52,5 +52,11 @@ PixelWeights cube_weights(LayoutKind kind, int face, int i, int j);
 void cube_row_weights(LayoutKind kind, int face, int j, double* omega, double* up,
                       double* down);
 bool cube_pixel_valid(LayoutKind kind, int face, int i, int j);
+
+// ---- equal-area octahedral square (layout_equal_area.cpp) ----
+bool equal_area_direction(int size, double x, double y, Vec3* d);
+void equal_area_image_point(int size, const Vec3& d, double* x, double* y);
+PixelWeights equal_area_weights(int size, int i, int j);
+void equal_area_row_weights(int size, int j, double* omega, double* up, double* down);
 
 }  // namespace probe::layout_detail

@@ -504,8 +504,14 @@ class AreaGather {
     return true;
   }
 
-  // True when edge a–b of a footprint may bend visibly.
-  bool curved(const Node& a, const Node& b) const { return in_grid_.near_singularity(a.in, b.in); }
+  // True when edge a–b of a footprint may bend visibly. Why every edge of an equal-area square's
+  // (input or output): the square folds along its axes and its horizon diamond, where a straight
+  // edge on one side is bent on the other (a sun on the fold gained 0.12 % without this).
+  bool curved(const Node& a, const Node& b) const {
+    return in_grid_.near_singularity(a.in, b.in) ||
+           in_grid_.layout().kind() == LayoutKind::kEqualArea ||
+           out_grid_.layout().kind() == LayoutKind::kEqualArea;
+  }
 
   // Appends to *ring the points between a and b (exclusive) that follow the edge's image: its
   // midpoint, and recursively those of its halves, while the midpoint's image is off the chord.

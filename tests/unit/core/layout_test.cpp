@@ -19,9 +19,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-constexpr std::array<LayoutKind, 6> kAllKinds{LayoutKind::kLatLong,    LayoutKind::kMirrorBall,
+constexpr std::array<LayoutKind, 7> kAllKinds{LayoutKind::kLatLong,    LayoutKind::kMirrorBall,
                                               LayoutKind::kAngular,    LayoutKind::kCubeVCross,
-                                              LayoutKind::kCubeHCross, LayoutKind::kCubeStrip};
+                                              LayoutKind::kCubeHCross, LayoutKind::kCubeStrip,
+                                              LayoutKind::kEqualArea};
 
 std::string describe(const Layout& l) {
   return std::string(layout_name(l.kind())) + " " + std::to_string(l.width()) + "x" +

@@ -16,16 +16,18 @@ namespace probe {
 
 using Vec3 = Imath::V3d;
 
-enum class LayoutKind { kLatLong, kMirrorBall, kAngular, kCubeVCross, kCubeHCross, kCubeStrip };
+enum class LayoutKind { kLatLong, kMirrorBall, kAngular, kCubeVCross, kCubeHCross, kCubeStrip,
+                        kEqualArea };
 
-// Command-line and metadata names: latlong, mirrorball, angular, cube-vcross, cube-hcross, cube-strip.
+// Command-line and metadata names: latlong, mirrorball, angular, cube-vcross, cube-hcross,
+// cube-strip, equal-area.
 std::string_view layout_name(LayoutKind kind);
 // Throws UsageError naming the accepted values.
 LayoutKind parse_layout(std::string_view name);
 // From the image size and, when present, the EXR envmap attribute ("latlong" or "cube") or our
 // probe:layout attribute; a recognised attribute wins over the size. Returns nothing when the
-// size does not decide it: in particular W = H, which is either a mirror ball or an angular map
-// (callers ask for --layout), and sizes that do not divide exactly.
+// size does not decide it: in particular W = H, which is a mirror ball, an angular map or an
+// equal-area square (callers ask for --layout), and sizes that do not divide exactly.
 std::optional<LayoutKind> detect_layout(int width, int height,
                                         const std::optional<std::string>& attribute);
 
@@ -43,10 +45,14 @@ std::optional<LayoutKind> detect_layout(int width, int height,
 //                inside; the vertical cross stores the back face upside down. The strip is
 //                OpenEXR's envmap=cube (+X, −X, +Y, −Y, +Z, −Z of OpenEXR's frame, which is ours
 //                turned 180° about +Y), but see layout_cube.cpp for its pixel-centre convention.
+//   equal-area   Clarberg's octahedral equal-area square as pbrt-v4 reads it (N × N, every pixel
+//                4π/N² sr): the zenith at the centre, the horizon the inscribed diamond, the nadir
+//                the corners; pbrt's map frame (x', y', z') is our (Z, X, Y), a rotation, so the
+//                image is not mirrored (layout_equal_area.cpp).
 class Layout {
  public:
   // Throws DataError (with an empty path; callers add it) when width × height cannot hold the
-  // layout: lat-long needs W = 2H, mirror ball and angular W = H, crosses 3:4 / 4:3, strip 1:6.
+  // layout: lat-long needs W = 2H, mirror ball, angular and equal-area W = H, crosses 3:4 / 4:3, strip 1:6.
   Layout(LayoutKind kind, int width, int height);
 
   LayoutKind kind() const { return kind_; }
@@ -103,7 +109,7 @@ class Layout {
 void sphere_neighbours(const Layout& layout, int i, int j, std::vector<std::int64_t>* out);
 
 // Size of a layout holding about the same angular resolution as a lat-long map of width
-// latlong_width (cube faces of W/4, balls of W/2).
+// latlong_width (cube faces of W/4, balls and equal-area squares of W/2).
 void default_size(LayoutKind kind, int latlong_width, int* width, int* height);
 
 }  // namespace probe
