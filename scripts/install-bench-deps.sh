@@ -12,7 +12,7 @@ if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv"
 fi
 "$venv/bin/python" -m pip install -q --upgrade pip >&2
-"$venv/bin/python" -m pip install -q mitsuba usd-core >&2
+"$venv/bin/python" -m pip install -q mitsuba usd-core numpy >&2
 if command -v npm >/dev/null 2>&1; then
   npm install --silent --prefix "$venv/node" gltf-validator >&2
 fi
