@@ -21,4 +21,5 @@ probe_tool(probe-sun-extract)
 probe_tool(probe-compensate)
 probe_tool(probe-reconstruct)
 probe_tool(probe-render-sphere)
+probe_tool(probe-export)
 target_link_libraries(probe-reconstruct PRIVATE Ceres::ceres)  # glog, initialised in its main

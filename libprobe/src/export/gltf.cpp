@@ -18,7 +18,11 @@ ExportText write_gltf(const ExportScene& scene) {
   require_layout(scene, ExportTarget::kGltf);
   using nlohmann::ordered_json;
   ordered_json doc;
-  doc["asset"] = {{"version", "2.0"}, {"generator", std::string("probe-export ") + kVersion}};
+  // glTF JSON has no comments: what other targets say in one is the asset's extras.
+  doc["asset"] = {{"version", "2.0"},
+                  {"generator", std::string("probe-export ") + kVersion},
+                  {"extras", {{"probe_export", provenance(scene, "glTF 2.0") +
+                                                   "units: lux (KHR_lights_punctual)\n"}}}};
   doc["extensionsUsed"] = ordered_json::array({"KHR_lights_punctual"});
   ordered_json lights = ordered_json::array(), nodes = ordered_json::array(),
                scene_nodes = ordered_json::array();

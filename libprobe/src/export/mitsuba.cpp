@@ -13,6 +13,7 @@
 //   radiance × sr: our rgb_irradiance. Mitsuba's directional light is a delta light; the sun's
 //   angular size has no parameter there, and is stated in a comment.
 #include "export/export_internal.h"
+#include "probe/core/number_format.h"
 
 namespace probe {
 
@@ -38,8 +39,8 @@ ExportText write_mitsuba(const ExportScene& scene) {
   int k = 0;
   for (const ExportLight& l : scene.lights) {
     const Vec3 travel = -l.direction;
-    t += "    <!-- " + l.kind + ": " + num(l.illuminance_lux) + " lx at normal incidence, angular "
-         "radius " + num(l.angular_radius_deg) + " deg (a delta light in Mitsuba) -->\n";
+    t += "    <!-- " + l.kind + ": " + format_sig(l.illuminance_lux, 6) + " lx at normal incidence, angular "
+         "radius " + format_sig(l.angular_radius_deg, 4) + " deg (a delta light in Mitsuba) -->\n";
     t += "    <emitter type=\"directional\" id=\"probe_light_" + std::to_string(k++) + "\">\n";
     t += "        <vector name=\"direction\" x=\"" + num(travel.x) + "\" y=\"" + num(travel.y) +
          "\" z=\"" + num(travel.z) + "\"/>\n";

@@ -15,6 +15,7 @@
 //   map's units (scale 1; L = our rgb_irradiance, the irradiance on a surface facing the light)
 //   keeps their ratio. A distant light's "from" − "to" points towards the light.
 #include "export/export_internal.h"
+#include "probe/core/number_format.h"
 
 namespace probe {
 
@@ -38,8 +39,8 @@ ExportText write_pbrt(const ExportScene& scene) {
   t += "        \"float scale\" 1\n";
   t += "AttributeEnd\n";
   for (const ExportLight& l : scene.lights) {
-    t += "# " + l.kind + ": " + num(l.illuminance_lux) + " lx at normal incidence, angular radius " +
-         num(l.angular_radius_deg) + " deg (a delta light in pbrt)\n";
+    t += "# " + l.kind + ": " + format_sig(l.illuminance_lux, 6) + " lx at normal incidence, angular radius " +
+         format_sig(l.angular_radius_deg, 4) + " deg (a delta light in pbrt)\n";
     t += "LightSource \"distant\"\n";
     t += "    \"point3 from\" [ " + num(l.direction.x) + " " + num(l.direction.y) + " " +
          num(l.direction.z) + " ]\n";

@@ -76,8 +76,8 @@ std::string provenance(const ExportScene& scene, const std::string& target) {
 
 void require_layout(const ExportScene& scene, ExportTarget target) {
   if (scene.layout != export_map_layout(target)) {
-    throw UsageError(std::string(export_target_name(target)) + " reads a " +
-                     std::string(layout_name(export_map_layout(target))) + " map, not " +
+    throw UsageError(std::string(export_target_name(target)) + " reads " +
+                     std::string(layout_name(export_map_layout(target))) + " maps, not " +
                      std::string(layout_name(scene.layout)) +
                      " (convert it with probe-convert, or export with --copy-map)");
   }
