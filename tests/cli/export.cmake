@@ -51,7 +51,7 @@ cli_test(export.stdin-needs-copy RC 64 CMD "cat ${SAMPLE} | ${X} - --target usd 
   STDERR "standard input.*--copy-map" CHECK "test ! -e rig.usda")
 
 # The real consumers, when installed (scripts/install-bench-deps.sh); skipped otherwise.
-foreach(t mitsuba usd gltf)
+foreach(t mitsuba usd gltf blender)
   add_test(NAME cli.export.consumer-${t}
     COMMAND ${CMAKE_COMMAND} -E env "PATH=${TOOLS_DIR}:$ENV{PATH}"
             sh ${CMAKE_CURRENT_SOURCE_DIR}/export_consumers.sh ${t} ${SAMPLE}

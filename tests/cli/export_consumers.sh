@@ -15,6 +15,7 @@ skip() { echo "skipped: $1 (install it with scripts/install-bench-deps.sh)"; exi
 case $target in
   mitsuba) [ -x "$py" ] && "$py" -c "import mitsuba" 2>/dev/null || skip "Mitsuba 3 is not installed" ;;
   usd) [ -x "$py" ] && "$py" -c "import pxr.Usd" 2>/dev/null || skip "usd-core is not installed" ;;
+  blender) command -v blender >/dev/null || skip "Blender is not installed (Debian: apt-get install blender)" ;;
   gltf) command -v node >/dev/null && [ -d "$venv/node/node_modules/gltf-validator" ] ||
           skip "the Khronos gltf-validator is not installed" ;;
 esac
@@ -102,6 +103,43 @@ v.validateBytes(new Uint8Array(fs.readFileSync(f)), {uri: f}).then((r) => {
   process.exit(r.issues.numErrors + r.issues.numWarnings === 0 ? 0 : 1);
 }).catch((e) => { console.error(e); process.exit(2); });
 JS
+  ;;
+blender)
+  probe-export cut.exr --target blender -o rig.py -q
+  w=$(sed -n 's/.*"width": *\([0-9]*\).*/\1/p' lights.json | head -1)
+  az=$(sed -n 's/.*"azimuth_deg": *\([-0-9.e+]*\).*/\1/p' lights.json | head -1)
+  el=$(sed -n 's/.*"elevation_deg": *\([-0-9.e+]*\).*/\1/p' lights.json | head -1)
+  cat > check.py <<'PY'
+import math, os, sys
+import bpy
+from mathutils import Euler, Vector
+sun, W, az, el = sys.argv[sys.argv.index("--") + 1:]
+d = Vector([float(v) for v in sun.split(",")])
+d_b = Vector((d.x, -d.z, d.y))  # Blender (x, y, z) = ours (x, -z, y)
+suns = [o for o in bpy.data.objects if o.type == "LIGHT" and o.data.type == "SUN" and o.name.startswith("probe_")]
+assert len(suns) == 1, "expected one Sun"
+bpy.context.view_layer.update()  # matrix_world follows the rotation only after an update
+travel = suns[0].matrix_world.to_3x3() @ Vector((0, 0, -1))
+nodes = bpy.context.scene.world.node_tree.nodes
+mapping = [n for n in nodes if n.bl_idname == "ShaderNodeMapping"][0]
+env = [n for n in nodes if n.bl_idname == "ShaderNodeTexEnvironment"][0]
+assert mapping.vector_type == "POINT" and env.projection == "EQUIRECTANGULAR"
+# The texture's lookup vector for the direction towards the sun, then Cycles' equirectangular
+# mapping (u = 1/2 - atan2(y, x)/2pi, v = 1/2 + elevation/pi from the bottom).
+look = Euler(mapping.inputs["Rotation"].default_value, "XYZ").to_matrix() @ d_b
+u = 0.5 - math.atan2(look.y, look.x) / (2 * math.pi)
+v_top = 0.5 - math.asin(max(-1.0, min(1.0, look.z / look.length))) / math.pi
+W = int(W)
+x, xs = W * (u % 1.0), W * (0.5 + float(az) / 360.0)
+y, ys = W / 2 * v_top, W / 2 * (0.5 - float(el) / 180.0)
+print("blender: sun travels", list(travel), "; environment pixel", (x, y), "; ours", (xs, ys))
+assert (travel + d_b).length < 1e-5, "the Sun points elsewhere"
+assert math.hypot(((x - xs + W / 2) % W) - W / 2, y - ys) < 0.01, "the World shows the sun elsewhere"
+PY
+  blender -b --factory-startup -P rig.py -P check.py -- "$sun" "$w" "$az" "$el" > blender.log 2>&1 ||
+    { cat blender.log; exit 1; }
+  grep "^blender:" blender.log
+  if grep -q "Error\|Traceback" blender.log; then cat blender.log; exit 1; fi
   ;;
 *) echo "unknown target $target" >&2; exit 2 ;;
 esac
