@@ -13,6 +13,9 @@
 #                      the cut probe with its compensated lights (probe-render-sphere); with
 #                      PREVIEWS=no only the .exr (no PNG: that saves loading OpenImageIO, ~0.3 s
 #                      of CPU a render, for libraries of small probes)
+#   rig-TARGET.EXT     with EXPORT=mitsuba,blender,usd,gltf,pbrt (any of them, comma-separated):
+#                      the cut probe and its compensated lights as that renderer's scene
+#                      (probe-export; pbrt's also writes its equal-area map, rig-pbrt-map.exr)
 # Every tool writes atomically and .DELETE_ON_ERROR removes what a failed recipe leaves, so an
 # interrupted run never leaves a half-written target; make -j2 is safe (no two recipes write one
 # file) and a second make does nothing. With -k a probe that fails stops only its own targets;
@@ -24,6 +27,15 @@ OUT ?= out
 RENDER_SIZE ?= 96
 RENDER_SPP ?= 16
 PREVIEWS ?= yes
+EXPORT ?=
+comma := ,
+export_targets := $(subst $(comma), ,$(EXPORT))
+ext_mitsuba := xml
+ext_blender := py
+ext_usd := usda
+ext_gltf := gltf
+ext_pbrt := pbrt
+exports_of = $(foreach t,$(export_targets),$(OUT)/$(1)/rig-$(t).$(ext_$(t)))
 # One thread per render: make -j gives the parallelism.
 render = --width $(RENDER_SIZE) --height $(RENDER_SIZE) --spp $(RENDER_SPP) --threads 1
 
@@ -42,7 +54,7 @@ png_opt = $(if $(filter no,$(PREVIEWS)),,--png $(OUT)/$(1)/$(2).png)
 
 done_of = $(OUT)/$(1)/compensated.json $(OUT)/$(1)/before.exr $(OUT)/$(1)/after.exr \
           $(call png_of,$(1),before) $(call png_of,$(1),after) \
-          $(if $(filter $(1),$(sites)),$(OUT)/$(1)/reconstructed.json)
+          $(if $(filter $(1),$(sites)),$(OUT)/$(1)/reconstructed.json) $(call exports_of,$(1))
 
 .PHONY: all
 all: $(OUT)/qa.tsv $(foreach n,$(names),$(call done_of,$(n)))
@@ -77,6 +89,13 @@ $(OUT)/$(1)/after.exr $(call png_of,$(1),after) &: $(OUT)/$(1)/cut.exr $(OUT)/$(
 	$$(call step,$(1),render-after,probe-render-sphere -q $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/compensated.json $(render) -o $(OUT)/$(1)/after.exr $(call png_opt,$(1),after) > /dev/null)
 endef
 $(foreach n,$(names),$(eval $(call probe_rules,$(n))))
+
+# One renderer's scene for the cut probe and its compensated lights. $(1): the target.
+define export_rule
+$(OUT)/%/rig-$(1).$(ext_$(1)): $(OUT)/%/cut.exr $(OUT)/%/compensated.json
+	$$(call step,$$*,export-$(1),probe-export -q $$< --lights $(OUT)/$$*/compensated.json --target $(1) $(if $(filter pbrt,$(1)),--copy-map) -o $$@ > /dev/null)
+endef
+$(foreach t,$(export_targets),$(eval $(call export_rule,$(t))))
 
 # The set of probes, rewritten only when it changes, so that the QA table follows removals.
 $(shell mkdir -p $(OUT) && echo '$(names)' | cmp -s - $(OUT)/probes.list || echo '$(names)' > $(OUT)/probes.list)

@@ -14,7 +14,10 @@
 // - Sun: shines along its local −Z; Strength is irradiance in W/m² on a surface facing it
 //   (Blender Manual, "Light Objects: Sun"), in the same units as the World's radiance × sr, so
 //   Strength × Color = our rgb_irradiance; Angle is the sun's angular diameter.
-// - Debian 12's Blender 3.4 has no OpenImageDenoise: the script turns denoising off.
+// - Debian 12's Blender 3.4 has no OpenImageDenoise: the script turns denoising off. Cycles
+//   clamps indirect samples at 10 by default (Render Properties, Light Paths, Clamping), a bias
+//   wherever the map's units make the sunlit ground brighter than that (a 88 klx sun in the
+//   default 179 cd/m² units rendered 3 % dark): the script turns clamping off.
 #include "export/export_internal.h"
 
 namespace probe {
@@ -99,6 +102,8 @@ for k, (kind, strength, colour, angle, quat) in enumerate(LIGHTS):
 
 scene.render.engine = "CYCLES"
 scene.cycles.use_denoising = False
+scene.cycles.sample_clamp_direct = 0.0
+scene.cycles.sample_clamp_indirect = 0.0
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 if "--save" in argv:
     bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(argv[argv.index("--save") + 1]))
