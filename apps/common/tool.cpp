@@ -71,7 +71,7 @@ bool CommonOptions::show_progress() const {
 void add_layout_option(CLI::App& app, CommonOptions& o) {
   app.add_option("--layout", o.layout,
                  "Input layout: latlong, mirrorball, angular, cube-vcross, cube-hcross, "
-                 "cube-strip (default: from metadata or aspect ratio)");
+                 "cube-strip, equal-area (default: from metadata or aspect ratio)");
 }
 
 void add_orientation_option(CLI::App& app, CommonOptions& o) {

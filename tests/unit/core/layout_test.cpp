@@ -18,9 +18,10 @@
 namespace probe {
 namespace {
 
-constexpr std::array<LayoutKind, 6> kAllKinds{LayoutKind::kLatLong,    LayoutKind::kMirrorBall,
+constexpr std::array<LayoutKind, 7> kAllKinds{LayoutKind::kLatLong,    LayoutKind::kMirrorBall,
                                               LayoutKind::kAngular,    LayoutKind::kCubeVCross,
-                                              LayoutKind::kCubeHCross, LayoutKind::kCubeStrip};
+                                              LayoutKind::kCubeHCross, LayoutKind::kCubeStrip,
+                                              LayoutKind::kEqualArea};
 
 std::string describe(const Layout& l) {
   return std::string(layout_name(l.kind())) + " " + std::to_string(l.width()) + "x" +
