@@ -18,14 +18,16 @@ find_package(OpenEXR 3.1 CONFIG REQUIRED)
 find_package(Imath CONFIG REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
-# OpenColorIO installs its CMake config where find_package cannot see it (build-notes §2.2).
+# OpenColorIO installs its CMake config where find_package cannot see it: Debian 12 puts
+# OpenColorIOConfig.cmake directly in /usr/share/cmake/, which CONFIG mode does not search.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-# GeographicLib ships no CMake config package on Debian 12 (build-notes §2.3).
+# GeographicLib ships no CMake config package on Debian 12, only a find module and a .pc file.
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 # date/tz with the system time-zone database (USE_OS_TZDB: /usr/share/zoneinfo, package tzdata).
 find_package(date CONFIG REQUIRED)
-# Ceres 2.1 (sky fits in probe-reconstruct): a static imported target with glog (build-notes §2.4).
+# Ceres 2.1 (sky fits in probe-reconstruct): a static imported target (libceres.a) with glog
+# on Debian 12, so the tools embed it.
 find_package(Ceres REQUIRED)
 find_program(POD2MAN pod2man REQUIRED)
 find_program(PODCHECKER podchecker)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Benchmark of probe-sun-extract (issue 6) against probe-range on the same file, side by side,
+# Benchmark of probe-sun-extract against probe-range on the same file, side by side,
 # and oiiotool --stats as the outside peer. Not a test: run by hand on a quiet machine,
 #   bench/run-extract.sh [BUILD_DIR] [SIZES]
 # and copy the table into bench/README.md. Inputs go to $BENCH_DIR (default /tmp/probe-bench).

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Benchmark of probe-render-sphere (issue 9) against Mitsuba 3 (llvm_ad_rgb) on the same scene:
+# Benchmark of probe-render-sphere against Mitsuba 3 (llvm_ad_rgb) on the same scene:
 # the default scene (512x512, sphere + ground) lit by a probe + one directional light, 2 threads.
 # Not a test: run by hand on a quiet machine, after bench/render/setup-mitsuba.sh,
 #   bench/run-render.sh [BUILD_DIR] [VENV]
@@ -63,7 +63,7 @@ for s in $noise_scenes; do make_scene "$s"; done
 log "load: $(uptime)"
 
 if has check; then
-  echo "## Envmap frame check (Mitsuba envmap vs DESIGN.md lat-long, 1024x512 index map)"
+  echo "## Envmap frame check (Mitsuba envmap vs our lat-long, 1024x512 index map)"
   echo '```'
   "$py" "$ms" check-envmap --width 1024 --height 512 -o "$dir/envmap_check.exr"
   echo '```'

@@ -1,6 +1,5 @@
 #!/bin/sh
-# Benchmarks of the readers + one photometry pass (bench/probe_pass, the foundation issue) and
-# of probe-range (issue 3), against
+# Benchmarks of the readers + one photometry pass (bench/probe_pass) and of probe-range, against
 # `oiiotool --stats` on the same files, side by side. Not a test: run by hand on a quiet machine,
 #   bench/run.sh [BUILD_DIR] [SIZES]
 # and copy the table into bench/README.md. Inputs go to $BENCH_DIR (default /tmp/probe-bench).

@@ -24,5 +24,5 @@ target_compile_options(probe PRIVATE -Wall -Wextra)
 
 # The OpenImageIO + OpenColorIO plugin: loaded with dlopen only when a tool needs a format
 # other than EXR / RGBE / PFM, or writes a preview, because linking OIIO costs ~0.37 s at every
-# process start (DESIGN §2).
+# process start (docs/architecture.md).
 add_subdirectory(oiio)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Image statistics for bench/run-render.sh (issue 9). Not a test.
+"""Image statistics for bench/run-render.sh. Not a test.
 
   compare.py rmse IMAGE REF          -> "rmse rel_rmse"  (linear RGB, all pixels and channels;
                                         rel_rmse = rmse / mean(REF))

@@ -1,4 +1,4 @@
-// Benchmark helper (issue 9, not a test): the memory of the environment sampling tables of a
+// Benchmark helper (not a test): the memory of the environment sampling tables of a
 // lat-long probe against its float RGB image. Reads the probe, builds the EnvSampler the
 // renderer builds, and prints the tables' bytes (EnvSampler::memory_bytes), the same from the
 // data structure's counts (w·h floats + 2 (h + 1) doubles, env_sampling.h), the float image's

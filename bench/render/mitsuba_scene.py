@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""probe-render-sphere's default scene in Mitsuba 3 (bench, issue 9). Not a test.
+"""probe-render-sphere's default scene in Mitsuba 3 (bench). Not a test.
 
 The scene is built from the same parameters as probe-render-sphere (render.h / render.cpp):
   sphere radius 1, centre (0, 1, 0), Lambert albedo 0.8; ground plane y = 0, Lambert 0.18;
@@ -7,7 +7,7 @@ The scene is built from the same parameters as probe-render-sphere (render.h / r
   vertical fov; box pixel filter (uniform jitter over the pixel); no Russian roulette;
   our --max-depth D (surface vertices after the camera) = Mitsuba max_depth D + 1 (Mitsuba also
   counts the emitter vertex); world frame +Y up, lat-long centre column looking along -Z, +X to
-  its right (DESIGN.md section 3), which is Mitsuba's envmap frame turned half a turn about +Y
+  its right (docs/conventions.md, Frames), which is Mitsuba's envmap frame turned half a turn about +Y
   (measured by `check-envmap`; Mitsuba's rows are centred at theta = pi j/(H-1), ours at
   pi (j+1/2)/H: a shift of at most half a row at the poles, 0 at the horizon); directional lights from a probe-lights/1 file: `direction` points
   towards the light (Mitsuba's points along the light's travel: negated), `rgb_irradiance` is the
@@ -36,7 +36,7 @@ t_import = time.perf_counter()
 
 
 def direction_from_deg(az, el):
-    """DESIGN.md section 3: d = (sin az cos el, sin el, -cos az cos el)."""
+    """docs/conventions.md, Frames: d = (sin az cos el, sin el, -cos az cos el)."""
     a, e = math.radians(az), math.radians(el)
     return [math.sin(a) * math.cos(e), math.sin(e), -math.cos(a) * math.cos(e)]
 
@@ -155,7 +155,7 @@ def cmd_render(a):
 def cmd_check_envmap(a):
     """Writes a W x H lat-long map whose R and G are each pixel's column and row (+1), evaluates
     Mitsuba's envmap (with env_dict's to_world) in the directions of our pixel centres
-    (DESIGN.md section 3) and reports where, in our pixel coordinates, Mitsuba looked: the
+    (docs/conventions.md, Frames) and reports where, in our pixel coordinates, Mitsuba looked: the
     frames agree when the column and row errors are 0 (Mitsuba interpolates bilinearly, so a
     fractional error is a sub-pixel shift)."""
     import numpy as np

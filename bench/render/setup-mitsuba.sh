@@ -1,5 +1,5 @@
 #!/bin/sh
-# Creates the Python venv with Mitsuba 3 for bench/run-render.sh (issue 9). Not run by CI.
+# Creates the Python venv with Mitsuba 3 for bench/run-render.sh. Not run by CI.
 #   bench/render/setup-mitsuba.sh [VENV]      (default build-bench/venv)
 # drjit's LLVM back end needs libLLVM (Debian 12: libllvm14); run-render.sh points
 # DRJIT_LIBLLVM_PATH at it.

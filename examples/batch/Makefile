@@ -1,4 +1,4 @@
-# Batch correction of a probe library (issue 10). With the tools on PATH:
+# Batch correction of a probe library (README, "Batch correction"). With the tools on PATH:
 #
 #   make -f examples/batch/Makefile PROBES=DIR OUT=DIR [-j2] [-k]
 #

@@ -1,11 +1,12 @@
 # libprobe-oiio.so: every format OpenImageIO reads or writes, behind probe::FormatPlugin.
 # A MODULE (dlopen'ed by libprobe/src/io/oiio_plugin.cpp, never linked), because linking OIIO
-# costs ~0.37 s at every process start (DESIGN §2). It exports one symbol,
+# costs ~0.37 s at every process start (docs/architecture.md). It exports one symbol,
 # probe_format_plugin_entry; everything else, including the copy of libprobe inside it, is hidden.
 find_package(OpenImageIO CONFIG REQUIRED)
 
 # Why: Debian's exported target lists /usr/include/opencv4, which exists only with
-# libopencv-dev installed; CMake refuses a non-existent include path (build-notes §2.1).
+# libopencv-dev installed; CMake refuses a non-existent include path (OpenImageIO 2.4.7's
+# OpenImageIOTargets.cmake).
 get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 set(_oiio_existing)
 foreach(_dir IN LISTS _oiio_includes)

@@ -1,5 +1,6 @@
 // The OpenImageIO side of the plugin (private to libprobe-oiio.so): one streaming reader, the
-// float and 8-bit writers, and the mapping of probe metadata onto OIIO attributes (DESIGN §5).
+// float and 8-bit writers, and the mapping of probe metadata onto OIIO attributes
+// (docs/conventions.md, Image metadata).
 #pragma once
 
 #include "probe/io/codec.h"

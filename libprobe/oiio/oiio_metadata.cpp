@@ -1,4 +1,5 @@
-// Probe metadata (DESIGN §5) on OIIO attributes, and its JSON fallback for TIFF.
+// Probe metadata (docs/conventions.md, Image metadata) on OIIO attributes, and its JSON fallback
+// for TIFF.
 #include "oiio_formats.h"
 
 #include <nlohmann/json.hpp>
@@ -104,7 +105,7 @@ void write_meta_to_spec(const ImageMeta& meta, const std::string& format, OIIO::
     doc[key] = value;
   };
   auto put_number = [&](const char* key, double value) {
-    spec.attribute(key, static_cast<float>(value));  // EXR float attributes (DESIGN §5)
+    spec.attribute(key, static_cast<float>(value));  // EXR float attributes (docs/conventions.md)
     doc[key] = value;
   };
   if (meta.layout) put_string(kLayout, *meta.layout);

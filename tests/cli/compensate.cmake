@@ -1,4 +1,4 @@
-# probe-compensate (issue 7): exit codes, the decision of --mode auto with its reasons (a
+# probe-compensate: exit codes, the decision of --mode auto with its reasons (a
 # correctly exposed sun left alone, an under-exposed or clipped one compensated, a lamp and the
 # interior probes refused), the issue's acceptance numbers measured from the files alone, the
 # round trips through probe-sky's truth, baking, and the pipelines of the man page.
@@ -18,7 +18,7 @@ cli_test(compensate.help RC 0 CMD "${X} --help"
   STDOUT "Usage:.*--lights .*--lights-out.*--ratio .*--ratio-model.*--mode.*--light .*--auto-below.*--day-of-year.*--bake.*--output.*--disk-radius-deg")
 cli_test(compensate.version RC 0 CMD "${X} --version" STDOUT "^${X} ${PROJECT_VERSION}\n$")
 
-# Exit codes (DESIGN §6), each leaving nothing behind.
+# Exit codes (docs/conventions.md), each leaving nothing behind.
 cli_test(compensate.no-input RC 64 CMD "${X}" STDERR "input is required")
 cli_test(compensate.missing-lights RC 66 SETUP "${C_SETUP}" CMD "${X} in.cut.exr --lights nope.json --lights-out ok.json"
   STDERR "\"nope.json\": No such file" CHECK "${NO_LEFTOVERS}")

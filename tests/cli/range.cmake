@@ -33,8 +33,8 @@ cli_test(range.bad-data-file RC 65 SETUP "echo garbage > in.hdr" CMD "${R} in.hd
   STDOUT "in.hdr +- .* error.*\n.*rooitou.*sunny" STDERR "\"in.hdr\"")
 cli_test(range.stdin RC 0 CMD "cat ${SAMPLE} | ${R} --json -" STDOUT "\"file\":\"-\".*\"verdict\":\"sunny\"")
 
-# These read the real probes of ../shared/probes, which are not vendored: without them (a Debian
-# package build) they are reported as Disabled rather than failing.
+# These read the real probes in PROBE_SHARED_DIR/probes, which are not vendored: without them (a
+# Debian package build) they are reported as Disabled rather than failing.
 if(NOT EXISTS ${STAGE} OR NOT EXISTS ${KERNER} OR NOT EXISTS ${SHARED}/probes/potsdamer_platz_1k.hdr)
   set_tests_properties(cli.range.stage-clipped cli.range.kerner-neutral-peak cli.range.require-dr-fails
     cli.range.require-partly-cloudy cli.range.batch-with-missing-file PROPERTIES DISABLED TRUE)

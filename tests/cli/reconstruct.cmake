@@ -1,4 +1,4 @@
-# probe-reconstruct (issue 8): round trips through probe-sky's truth (reconstruct_roundtrip.sh:
+# probe-reconstruct: round trips through probe-sky's truth (reconstruct_roundtrip.sh:
 # sun within 3 %, sky scale within 3 %, direction within 0.1°, time within 2 min, orientation within
 # 0.2°), the derived inputs, the fits, the outputs, and inconsistent inputs as clear errors.
 set(RC_ "probe-reconstruct")

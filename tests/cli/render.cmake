@@ -1,4 +1,4 @@
-# probe-render-sphere (issue 9): options and errors, outputs, and --validate on a probe-sky sky
+# probe-render-sphere: options and errors, outputs, and --validate on a probe-sky sky
 # before and after probe-sun-extract (the two must agree). Images are 64x64 at a few spp and
 # validation uses 2e5 samples per point (MC noise ~0.1 %, against the 1 % tolerance).
 set(RS probe-render-sphere)
@@ -38,7 +38,7 @@ cli_test(render.validate-extracted RC 0 SETUP "${RS_CUT}"
 cli_test(render.validate-fails RC 1 SETUP "${RS_SKY}" CMD "${RS} in-sky.exr --validate --validate-samples 1000 --tolerance 1e-12"
   STDOUT "sphere-top .* FAIL\n" STDERR "validation failed")
 # A real probe (the vendored sample, its sun at 10.5 deg) before and after extraction, and a cube
-# map (KernerEnvCube of ../shared/probes, not vendored: Disabled without it).
+# map (KernerEnvCube of PROBE_SHARED_DIR/probes, not vendored: Disabled without it).
 cli_test(render.validate-sample RC 0 SETUP "probe-sun-extract ${SAMPLE} -o in-cut.exr --lights-out in-lights.json -q > /dev/null"
   CMD "${RS} ${SAMPLE} --validate --validate-samples 200000 --json && ${RS} in-cut.exr --lights in-lights.json --validate --validate-samples 200000 --json"
   STDOUT "^{\"file\":\"[^\n]*rooitou_park_1k.hdr\".*\"pass\":true}\n{\"file\":\"in-cut.exr\".*\"pass\":true}\n$")

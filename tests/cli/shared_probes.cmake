@@ -1,4 +1,4 @@
-# The real probes in ../shared/probes (foundation issue): every one reads and converts, and the
+# The real probes in PROBE_SHARED_DIR/probes: every one reads and converts, and the
 # OpenEXR sample pairs give the same horizontal illuminance in either layout. They are not
 # vendored, so a build without ../shared beside the checkout (a Debian package build) has no
 # per-probe tests and reports the pair tests as Disabled.

@@ -56,7 +56,7 @@ cli_test(sky.truth-is-a-lights-document RC 0
   CMD "${S} -q --sun-elevation 30 --sun-azimuth 90 --orientation 90 --width 256 -o s.exr --truth t.json && cat t.json"
   STDOUT "\"format\": \"probe-lights/1\".*\"kind\": \"sun\".*\"azimuth_deg\": 0\\.0,.*\"elevation_deg\": 30\\.0")
 
-# Place and time (issue 5): the sun is where probe-sunpos puts it for the same input, read by the
+# Place and time: the sun is where probe-sunpos puts it for the same input, read by the
 # same rules (gazetteer name and its zone, DMS, --tz, offsets). Why 2e-9°: probe-sunpos prints
 # 9 decimals (half a unit of the last is 5e-10); both run the same SPA, so only a different
 # reading of the place, the time or the air would show, and that is ≥ 1e-4°.

@@ -1,7 +1,7 @@
 #!/bin/sh
 # sun_at.sh EXTRACT.json AZ EL TOL: the sun of a probe-sun-extract --json line lies within TOL
-# degrees of the direction (map azimuth AZ, elevation EL, degrees; DESIGN §3). With AZ = "peak"
-# and EL a probe-range --json file of a lat-long map, the direction is that map's brightest
+# degrees of the direction (map azimuth AZ, elevation EL, degrees; docs/conventions.md). With AZ =
+# "peak" and EL a probe-range --json file of a lat-long map, the direction is that map's brightest
 # pixel centre. Prints both directions and the angle; fails without a light of kind sun.
 sun=$(sed -n 's/.*"kind":"sun","azimuth_deg":\([-0-9.e+]*\),"elevation_deg":\([-0-9.e+]*\).*/\1 \2/p' "$1")
 if [ -z "$sun" ]; then echo "no sun in $1"; exit 1; fi

@@ -1,5 +1,5 @@
-# probe-sun-extract (issue 6): exit codes, outputs and their metadata, the JSON report, round
-# trips through probe-sky's truth, and the real probes of ../shared/probes (sun found at its
+# probe-sun-extract: exit codes, outputs and their metadata, the JSON report, round
+# trips through probe-sky's truth, and the real probes in PROBE_SHARED_DIR/probes (sun found at its
 # brightest pixel where MANIFEST.tsv says one is visible, no sun where it says there is none).
 set(X probe-sun-extract)
 set(REL "sh ${CMAKE_CURRENT_SOURCE_DIR}/rel.sh")
@@ -15,7 +15,7 @@ set(GET_EDN "sed -n 's/.*\"sun_direct_normal_lux\": \\([0-9.e+-]*\\).*/\\1/p' ok
 cli_test(sun-extract.help RC 0 CMD "${X} --help" STDOUT "Usage:.*--lights-out.*--peak-factor.*--max-lights")
 cli_test(sun-extract.version RC 0 CMD "${X} --version" STDOUT "^${X} ${PROJECT_VERSION}\n$")
 
-# Exit codes (DESIGN §6), each leaving nothing behind.
+# Exit codes (docs/conventions.md), each leaving nothing behind.
 cli_test(sun-extract.no-input RC 64 CMD "${X}" STDERR "input is required")
 cli_test(sun-extract.missing-input RC 66 CMD "${X} nope.exr -o c.exr --lights-out l.json"
   STDERR "\"nope.exr\": No such file" CHECK "${NO_LEFTOVERS}")

@@ -28,7 +28,7 @@ cli_test(sunpos.local-time-mdt RC 0
   CMD "echo '2003-10-17 13:30:30 39.742476 -105.1786 1830.14 820 11' | ${P} --delta-t 67 --tz America/Denver --json"
   STDOUT "^{\"utc\":\"2003-10-17T19:30:30Z\",[^\n]*\"zone_abbreviation\":\"MDT\"[^\n]*\"zenith_deg\":50\\.11162,\"azimuth_deg\":194\\.34024,")
 
-# ../shared/reference/data/sun_cases.tsv, row "inside leap second 23:59:60.5 UTC", fed the file's
+# tests/data/reference/sun_cases.tsv, row "inside leap second 23:59:60.5 UTC", fed the file's
 # ΔT and UT1 − UTC: within 0.0003° (the SPA's stated accuracy, squared 9e-8) of the SPA columns
 # (apparent 69.8617980 139.8250970, true zenith 69.9064436).
 set(LEAP_CASE "echo '2016-12-31T23:59:60.500Z 35 139.7 40 1008.45 14.74' | ${P} -p 7 --delta-t 68.5927 --dut1 -0.408713")
@@ -39,8 +39,8 @@ cli_test(sunpos.reference-leap-second-true RC 0
   CMD "${LEAP_CASE} --true | awk '{ print (($1 - 69.9064436)^2 < 9e-8 && ($2 - 139.8250970)^2 < 9e-8) ? \"ok\" : \"off \" $0 }'"
   STDOUT "^ok\n$")
 
-# Issue 5's acceptance: "Bryansk, Russia" and "Брянск" are 53.27°N 34.32°E in Europe/Moscow, so
-# 12:00 local on 2024-06-01 is 09:00 UTC (MSK, +03:00 all year).
+# The paper's example place (Valiev et al. §4): "Bryansk, Russia" and "Брянск" are 53.27°N 34.32°E
+# in Europe/Moscow, so 12:00 local on 2024-06-01 is 09:00 UTC (MSK, +03:00 all year).
 foreach(name "Bryansk, Russia" "Брянск" "bryansk, RU")
   string(MAKE_C_IDENTIFIER "${name}" id)
   cli_test(sunpos.place-${id} RC 0 CMD "echo '2024-06-01T12:00 ${name}' | ${P} --place-names --json"
@@ -104,7 +104,7 @@ cli_test(sunpos.input-string RC 0
 
 # All 200 cases of the reference table through the tool, each with its own ΔT and UT1 − UTC:
 # true position within 0.0003° (great circle) of the SPA columns, apparent within 0.001° above 5°
-# (issue 5's acceptance; measured: 1.0e-5° for both).
+# (the required accuracy; measured: 1.0e-5° for both).
 cli_test(sunpos.reference-table RC 0
   CMD "sh ${CMAKE_CURRENT_SOURCE_DIR}/sunpos_cases.sh ${PROJECT_SOURCE_DIR}/tests/data/reference/sun_cases.tsv"
   STDOUT "^200 cases, 0 bad, true [0-9.]+ apparent [0-9.]+\nok\n$")

@@ -2,7 +2,7 @@
 # Feeds every case of sun_cases.tsv (the vendored reference table: NREL SPA via pvlib, with its
 # own ΔT and UT1 − UTC per row) through probe-sunpos, apparent and --true, and prints the largest
 # great-circle separation from the SPA columns: "true MAX apparent MAX" (degrees; apparent only
-# where the sun is above 5°, as issue 5's acceptance says), then "ok" when they are within 0.0003°
+# where the sun is above 5°, as the required accuracy says), then "ok" when they are within 0.0003°
 # (true, the SPA's stated accuracy) and 0.001° (apparent).
 # Usage: sunpos_cases.sh TABLE
 set -eu

@@ -1,6 +1,8 @@
 # Packaging checks: the version in project() (the single source of truth) and the top entry of
 # debian/changelog agree, and the reference tables vendored in tests/data/reference are the
-# shared ones (when ../shared is beside the checkout; Disabled otherwise, e.g. in a package build).
+# project's master copy, byte for byte (when it is beside the checkout; Disabled otherwise, e.g. in
+# a package build). Only the .tsv tables: the vendored README.md cites primary sources instead of
+# the master copy's notes (tests/data/README.md).
 add_test(NAME packaging.version-matches-changelog
   COMMAND ${CMAKE_COMMAND} -DNAME=${PROJECT_NAME} -DVERSION=${PROJECT_VERSION}
           -DCHANGELOG=${PROJECT_SOURCE_DIR}/debian/changelog -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake)
@@ -8,7 +10,7 @@ add_test(NAME packaging.version-matches-changelog
 set(shared_reference ${PROJECT_SOURCE_DIR}/../shared/reference/data)
 add_test(NAME packaging.reference-tables-match-shared
   COMMAND ${CMAKE_COMMAND} -DVENDORED=${PROJECT_SOURCE_DIR}/tests/data/reference
-          -DORIGINAL=${shared_reference} -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
+          -DORIGINAL=${shared_reference} -DPATTERN=*.tsv -P ${CMAKE_CURRENT_SOURCE_DIR}/same_files.cmake)
 if(NOT IS_DIRECTORY ${shared_reference})
   set_tests_properties(packaging.reference-tables-match-shared PROPERTIES DISABLED TRUE)
 endif()

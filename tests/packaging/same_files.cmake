@@ -1,7 +1,10 @@
-# Fails unless directory VENDORED holds exactly the files of ORIGINAL (same names, same bytes).
-# Variables (-D): VENDORED, ORIGINAL.
-file(GLOB vendored RELATIVE "${VENDORED}" "${VENDORED}/*")
-file(GLOB original RELATIVE "${ORIGINAL}" "${ORIGINAL}/*")
+# Fails unless directory VENDORED holds exactly the files of ORIGINAL that match PATTERN (same
+# names, same bytes). Variables (-D): VENDORED, ORIGINAL, PATTERN (a glob; default *).
+if(NOT PATTERN)
+  set(PATTERN "*")
+endif()
+file(GLOB vendored RELATIVE "${VENDORED}" "${VENDORED}/${PATTERN}")
+file(GLOB original RELATIVE "${ORIGINAL}" "${ORIGINAL}/${PATTERN}")
 list(SORT vendored)
 list(SORT original)
 if(NOT vendored STREQUAL original)

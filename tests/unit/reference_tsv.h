@@ -1,5 +1,5 @@
 // Reader for the reference tables (tab-separated, '#' comments) vendored in tests/data/reference
-// from ../shared/reference/data (tests/data/README.md), read at test time so that the numbers
+// vendored in tests/data/reference (tests/data/README.md), read at test time so that the numbers
 // stay independent ground truth, also in a package build without ../shared.
 #pragma once
 

@@ -27,7 +27,7 @@ struct NutationTerm {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kJ2000 = 2451545.0;           // JD of 2000-01-01T12:00 TT
-constexpr double kSunRadiusKm = 695700.0;      // IAU 2015 nominal solar radius (sky-and-sun.md §11)
+constexpr double kSunRadiusKm = 695700.0;      // IAU 2015 Resolution B3 nominal solar radius
 constexpr double kAuKm = 149597870.7;          // IAU 2012 astronomical unit
 constexpr double kEarthRadiusM = 6378140.0;    // SPA's equatorial radius (eq. 35–36)
 constexpr double kEarthFlattening = 0.99664719;  // SPA's b/a (eq. 34, 36)

@@ -271,7 +271,7 @@ double orientation_from_sun(double map_azimuth_deg, double compass_azimuth_deg) 
   if (!std::isfinite(map_azimuth_deg) || !std::isfinite(compass_azimuth_deg)) {
     throw UsageError("sun azimuths for the orientation must be finite");
   }
-  // DESIGN §3: compass azimuth = map azimuth + orientation.
+  // docs/conventions.md, Frames: compass azimuth = map azimuth + orientation.
   return wrap180(compass_azimuth_deg - map_azimuth_deg);
 }
 

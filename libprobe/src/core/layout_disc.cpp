@@ -1,5 +1,6 @@
 // Mirror ball and angular map: the unit disc inscribed in an N × N image, (u, v) ∈ [−1, 1]² with
-// v up; the centre sees −Z, the rim +Z, +X is right of centre and +Y above it (DESIGN §3).
+// v up; the centre sees −Z, the rim +Z, +X is right of centre and +Y above it
+// (docs/conventions.md).
 //
 // Why (orientation): these are the HDRShop / skylibs formulas. A mirror ball photographed by a
 // camera looking along +Z (so that the ball's centre reflects −Z, the camera) has camera-right

@@ -1,4 +1,4 @@
-// Lat-long (equirectangular) layout: W × H, W = 2H, row 0 at the zenith (DESIGN §3).
+// Lat-long (equirectangular) layout: W × H, W = 2H, row 0 at the zenith (docs/conventions.md).
 #include "core/layout_internal.h"
 
 #include <algorithm>
@@ -12,7 +12,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
-// Why: the exact band integrals of reference/sky-and-sun.md §12.2, in elevation e:
+// Why: the exact band integrals (docs/formulas.md §9), in elevation e:
 //   Ω_j  = (2π/W)(sin e_top − sin e_bot)
 //   up_j = (2π/W) ∫ sin e cos e de = (π/W)(sin² e_top − sin² e_bot), e clipped at 0,
 // evaluated in product form (sin a − sin b = 2 cos((a+b)/2) sin((a−b)/2),

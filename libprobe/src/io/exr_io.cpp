@@ -72,7 +72,8 @@ Imf::Compression parse_compression(const std::string& name) {
                    "' (none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab)");
 }
 
-// Rows per compressed block, so strips can hold whole blocks (build notes: ≥ 8 per call).
+// Rows per compressed block, so strips can hold whole blocks (the scanlines per
+// chunk of each compression in the OpenEXR file-layout documentation).
 int lines_per_block(Imf::Compression c) {
   switch (c) {
     case Imf::ZIP_COMPRESSION: case Imf::PXR24_COMPRESSION: return 16;

@@ -35,7 +35,8 @@ NitsChoice choose_nits(const ImageMeta& meta, std::optional<double> option_nits,
     c.rule = "exr-whiteLuminance";
   } else if (meta.radiance_exposure && *meta.radiance_exposure > 0.0) {
     // Why: Radiance stores radiance × EXPOSURE; its readers (pvalue -o, pextrem -o) divide by it
-    // and then use 179 lm/W, so cd/m² = 179 · value / EXPOSURE (anchors.md §4.4).
+    // and then use 179 lm/W, so cd/m² = 179 · value / EXPOSURE (Radiance
+    // src/common/color.h WHTEFFICACY; docs/conventions.md, Units).
     c.nits_per_unit = kRadianceEfficacy / *meta.radiance_exposure;
     c.rule = "radiance-exposure";
   }

@@ -1,4 +1,5 @@
-// CIE general sky fitted with Ceres (probe/reconstruct/sky_fit.h). Formula: reference/sky-and-sun.md §1.1.
+// CIE general sky fitted with Ceres (probe/reconstruct/sky_fit.h). Formula: CIE S 011/E:2003
+// (docs/formulas.md §1).
 #include "probe/reconstruct/sky_fit.h"
 
 #include "probe/core/error.h"

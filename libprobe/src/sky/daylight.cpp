@@ -1,4 +1,5 @@
-// IES RP-21 daylight availability, air masses and the sun disk (reference/sky-and-sun.md §4, §11).
+// IES RP-21 daylight availability, air masses and the sun disk (IES RP-21-1984;
+// Kasten & Young 1989; IAU 2015 Resolution B3; docs/formulas.md §3, §6, §8).
 #include "probe/sky/daylight.h"
 
 #include "probe/core/error.h"
@@ -19,9 +20,9 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kSunRadiusKm = 695700.0;
 constexpr double kAstronomicalUnitKm = 149597870.7;
 
-// RP-21 zenith-luminance ratio L_z/E_kh in fL/fc, α = 90°, 85°, …, 0° (sky-and-sun.md §4.2,
-// from RP-21 via Rogreis/DLN FatLumCC / FatLumPE; confirmed there by integrating the
-// distributions, and again by our tests).
+// RP-21 zenith-luminance ratio L_z/E_kh in fL/fc, α = 90°, 85°, …, 0° (IES RP-21-1984
+// eq. (25)'s tables, as ported in Rogreis/DLN FatLumCC / FatLumPE; π / table equals the integral
+// of the matching distribution to 0.2 %, docs/formulas.md §3.2, which our tests check again).
 constexpr std::array<double, 19> kClearZenithRatio = {
     3.248, 2.591, 2.086, 1.698, 1.398, 1.165, 0.985, 0.844, 0.734, 0.648,
     0.581, 0.530, 0.491, 0.464, 0.446, 0.436, 0.435, 0.440, 0.452};

@@ -1,7 +1,7 @@
 // Perez all-weather sky: coefficient tables, clamps and the sky condition from measurements.
 // Source for every table and rule here: LBNL-ETA/Radiance src/gen/gendaylit.c (coeff_perez[],
 // the efficacy arrays) and src/gen/gendaymtx.c (the same, from Ian Ashdown's rewrite), after
-// Perez, Seals & Michalsky 1993 and Perez et al. 1990 (reference/sky-and-sun.md §7).
+// Perez, Seals & Michalsky 1993 and Perez et al. 1990, Solar Energy 44 (docs/formulas.md §5).
 #include "probe/sky/perez_sky.h"
 
 #include "probe/sky/daylight.h"

@@ -1,5 +1,6 @@
 // Sky luminance distributions: the constants of each kind and the per-direction evaluation.
-// Formulas: reference/sky-and-sun.md §1 (CIE S 011), §2 (classic skies), §7 (Perez).
+// Formulas: CIE S 011/E:2003, the classic skies and Perez et al. 1993 (docs/formulas.md §1, §2,
+// §5).
 #include "probe/sky/sky_model.h"
 
 #include "probe/core/error.h"
@@ -38,8 +39,8 @@ SkyModel::SkyModel(const SkySpec& spec, const Vec3& sun_direction) : spec_(spec)
   mu_floor_ = std::numeric_limits<double>::min();
   switch (kind_) {
     case SkyKind::kCieGeneral: {
-      // Source: CIE S 011 (sky-and-sun.md §1.1): f(γ) = 1 + c[e^{dγ} − e^{dπ/2}] + e cos²γ,
-      // φ(Z) = 1 + a e^{b/cos Z}.
+      // Source: CIE S 011/E:2003 (docs/formulas.md §1.1): f(γ) = 1 + c[e^{dγ} − e^{dπ/2}] + e
+      // cos²γ, φ(Z) = 1 + a e^{b/cos Z}.
       const SkyCoefficients& k = spec.cie;
       coefficients_ = k;
       f0_ = 1.0 - k.c * std::exp(k.d * kPi / 2);
@@ -47,22 +48,22 @@ SkyModel::SkyModel(const SkySpec& spec, const Vec3& sun_direction) : spec_(spec)
       break;
     }
     case SkyKind::kCie1973Clear:
-      // Source: Kittler 1967 / CIE 1973, Radiance skybright.cal sunnysky (sky-and-sun.md §2.1):
+      // Source: Kittler 1967 / CIE 1973, Radiance skybright.cal sunnysky:
       // (0.91 + 10 e^{−3γ} + 0.45 cos²γ)(1 − e^{−0.32/cos Z}), without Radiance's clamp.
       f0_ = 0.91, c_ = 10.0, d_ = -3.0, e_ = 0.45, g0_ = 1.0, a_ = -1.0, b_ = -0.32;
       coefficients_ = {a_, b_, c_, d_, e_};
       break;
     case SkyKind::kIesPartlyCloudy:
-      // Source: IES RP-21-1984 (sky-and-sun.md §2.2): (0.526 + 5 e^{−1.5γ})(1 − e^{−0.80/cos Z}).
+      // Source: IES RP-21-1984: (0.526 + 5 e^{−1.5γ})(1 − e^{−0.80/cos Z}).
       f0_ = 0.526, c_ = 5.0, d_ = -1.5, e_ = 0.0, g0_ = 1.0, a_ = -1.0, b_ = -0.80;
       coefficients_ = {a_, b_, c_, d_, e_};
       break;
     case SkyKind::kCieOvercast:
-      // Source: Moon & Spencer 1942 (sky-and-sun.md §2.3): (1 + 2 cos Z)/3.
+      // Source: Moon & Spencer 1942 (CIE 1955 overcast): (1 + 2 cos Z)/3.
       g0_ = 1.0, g1_ = 2.0;
       break;
     case SkyKind::kRadianceIntermediate:
-      // Source: Radiance skybright.cal intersky (sky-and-sun.md §2.4); its constant factors
+      // Source: Radiance skybright.cal intersky (docs/formulas.md §2); its constant factors
       // A2/A4 and 1/2.326 cancel in L/L_z.
       int_sin_ = std::sin(4.396 - 2.6 * sun_zenith_);
       int_zs_ = 1.562 - sun_zenith_;

@@ -1,5 +1,5 @@
 // Sky specifications: the CIE S 011 standard types, the names the tools accept, and their
-// parser (reference/sky-and-sun.md §1.2 for the table).
+// parser (CIE S 011/E:2003 Table 1; docs/formulas.md §1.2).
 #include "probe/sky/sky_model.h"
 
 #include "probe/core/error.h"
@@ -16,7 +16,7 @@ namespace probe {
 namespace {
 
 // Source: CIE S 011/E:2003 Table 1 as transcribed by Frudawski/LightingToolbox ciesky.m and
-// GastonMauroDiaz/rcaiman 15_CIE_standard_skies.csv, which agree (reference/sky-and-sun.md §1.2).
+// GastonMauroDiaz/rcaiman 15_CIE_standard_skies.csv, which agree exactly.
 constexpr std::array<SkyCoefficients, 15> kCieStandard = {{
     {4.0, -0.70, 0, -1.0, 0.00},    // 1  overcast, steep gradation, azimuthal uniformity
     {4.0, -0.70, 2, -1.5, 0.15},    // 2  overcast, steep gradation, slight brightening to sun

@@ -31,7 +31,7 @@ constexpr double kShrink = 1.5;
 constexpr int kShrinkPasses = 3;
 
 // The sun's classification limits (extract.h, man page).
-// Measured on shared/probes (man page): real suns, clipped or not, have spreads 0.2–0.8°,
+// Measured on real outdoor probes (man page): real suns, clipped or not, have spreads 0.2–0.8°,
 // contrasts 10³–10⁵, prominences 0.07–8 and dominances ≥ 50; the refused specks, afterglows and
 // stage lamps have contrast 38, prominence 0.0006–0.019 or dominance 2.2. A saturated source is
 // exempt from the contrast and prominence tests: what the camera kept of it says nothing of its

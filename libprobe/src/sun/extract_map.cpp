@@ -218,7 +218,8 @@ std::vector<Segment> segment_coefficients(const LuminanceMap& map, const Layout&
     g.level_nits = hist[s].percentile(50.0, hist[s].total_weight()) * k;
     // Why the 1 cd/m² floor: a black segment (an unlit room, a masked ground) has B = 0, and any
     // noise in it would be a source; the paper treats luminance below 1 cd/m² as sensor noise
-    // (DESIGN §4), so thresholds never fall below the factors times that.
+    // (Valiev et al. §3; docs/conventions.md, Units), so thresholds never fall below the factors
+    // times that.
     const double level = std::max(g.level_nits, 1.0);
     g.peak_threshold_nits = o.peak_nits ? *o.peak_nits : o.peak_factor * level;
     g.min_nits = o.min_nits ? *o.min_nits : o.min_factor * level;

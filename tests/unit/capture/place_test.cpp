@@ -171,7 +171,8 @@ TEST(FoldPlaceName, CaseAccentsAndPunctuation) {
   EXPECT_EQ(fold_place_name("bad\xff byte"), "bad\xff byte");
 }
 
-// The acceptance case of issue 5: 53.27°N 34.32°E, zone Europe/Moscow, whichever way it is named.
+// The paper's example place (Valiev et al. §4, "Bryansk, Russia"): 53.27°N 34.32°E, zone
+// Europe/Moscow, whichever way it is named.
 TEST(Gazetteer, Bryansk) {
   for (const char* q : {"Bryansk, Russia", "Брянск", "BRYANSK", "bryansk, ru", "Bryansk, Russian Federation",
                         "Bryansk, RUS", "Брянск, Россия", "Briansk"}) {

@@ -135,7 +135,7 @@ TEST(SolarPosition, WorkedExampleResult) {
   EXPECT_NEAR(p.julian_day_ut1, 2452930.312847, 5e-7);
   EXPECT_EQ(p.delta_t_s, 67.0);
   // Angular radius: asin(695700 km / (R · 149597870.7 km)); at 1 AU the diameter is 0.5329°
-  // (sky-and-sun.md §11), here R < 1 so it is larger by the factor 1/R.
+  // (docs/formulas.md §8), here R < 1 so it is larger by the factor 1/R.
   EXPECT_NEAR(p.angular_radius_deg, 0.5329 / 2 / 0.9965422974, 5e-5);  // 4th digit of 0.5329
 }
 
@@ -216,7 +216,7 @@ UtcInstant parse_utc(const std::string& iso) {
   return t;
 }
 
-// Every case of sun_cases.tsv with the file's ΔT and UT1 − UTC (sky-and-sun.md §10.4).
+// Every case of sun_cases.tsv with the file's ΔT and UT1 − UTC (tests/data/reference/README.md).
 TEST(SolarPosition, ReferenceCases) {
   const auto table = probe::testing::read_reference("sun_cases.tsv");
   ASSERT_EQ(table.rows.size(), 200u);

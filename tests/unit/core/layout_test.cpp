@@ -784,7 +784,7 @@ TEST(LayoutSky, AnalyticSkiesGiveTheirHorizontalIlluminance) {
   }
 }
 
-// reference/sky-and-sun.md §12.3 tabulates the overcast error of exact band weights with L at
+// docs/formulas.md §9.3 tabulates the overcast error of exact band weights with L at
 // pixel centres: a regression check that our lat-long bands are exactly those.
 TEST(LayoutSky, LatLongReproducesTheReferenceTable) {
   struct Row {

@@ -31,7 +31,7 @@ double elevation_deg(const Vec3& d) { return std::asin(d.y / d.length()) / kDeg;
 // uniform ground below.
 double overcast(const Vec3& d) { return 1.0 + 2.0 * std::max(d.y, 0.0); }
 
-// CIE 1973 clear sky (reference/sky-and-sun.md §2.1, = CIE S 011 type 12), unnormalised: the
+// CIE 1973 clear sky (Kittler 1967; = CIE S 011 type 12, docs/formulas.md §2), unnormalised: the
 // indicatrix's circumsolar peak times the gradation; uniform ground.
 Sky clear_sky(const Vec3& sun) {
   return [sun](const Vec3& d) {
@@ -219,7 +219,7 @@ TEST(ResampleRotation, AboutUpShowsInputAzimuthPlusDegrees) {
 }
 
 TEST(ResampleRotation, MatchesTheDesignFormula) {
-  // d_in(φ + deg, e) = R · d_out(φ, e) for the DESIGN §3 direction formula.
+  // d_in(φ + deg, e) = R · d_out(φ, e) for the direction formula of docs/conventions.md.
   const Mat3 r = rotation_about_up(47.0);
   for (double phi : {-170.0, -30.0, 0.0, 65.0})
     EXPECT_LT((apply(r, from_angles(phi, 20.0)) - from_angles(phi + 47.0, 20.0)).length(), 1e-12);

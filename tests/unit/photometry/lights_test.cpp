@@ -12,7 +12,7 @@
 namespace probe {
 namespace {
 
-// The example of DESIGN §5, plus keys our model does not know.
+// The example of docs/conventions.md, plus keys our model does not know.
 const char* kExample = R"({
   "format": "probe-lights/1",
   "probe": {"file": "x.exr", "layout": "latlong", "width": 2048, "height": 1024,
@@ -31,7 +31,7 @@ const char* kExample = R"({
 })";
 
 TEST(Lights, DirectionMatchesDesignFormula) {
-  // DESIGN §3: d = (sin φ cos e, sin e, −cos φ cos e); the map centre looks along −Z.
+  // docs/conventions.md: d = (sin φ cos e, sin e, −cos φ cos e); the map centre looks along −Z.
   const Vec3 d = direction_from_deg(31.2, 40.1);
   EXPECT_NEAR(d.x, 0.3962, 1e-4);
   EXPECT_NEAR(d.y, 0.6441, 1e-4);

@@ -1,6 +1,6 @@
 // The reconstruction's steps (probe/reconstruct/reconstruction.h) on skies rendered with known truth: the
 // computed sun against the extracted one, the scale to RP-21's absolute daylight (its eqs. 19 and
-// 22 evaluated here from sky-and-sun.md §4.1, not by the library) or to the map, and the lights
+// 22 evaluated here from IES RP-21-1984, not by the library) or to the map, and the lights
 // document rescaled to the new nits per unit.
 #include "probe/reconstruct/reconstruction.h"
 
@@ -18,9 +18,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 const std::array<double, 3> kRec709{0.2126, 0.7152, 0.0722};
 
-// RP-21 clear sky (sky-and-sun.md §4.1): E_kh = 0.8 + 15.5 √sin α klx (eq. 22); E_dn = E_xt
-// exp(−0.21 m), E_xt = 127.5 [1 + 0.034 cos(2π(J − 2)/365)] klx (eqs. 15, 19), m by Kasten & Young
-// 1989 at the zenith angle Z = 90° − α.
+// RP-21 clear sky (IES RP-21-1984; docs/formulas.md §3): E_kh = 0.8 + 15.5 √sin α klx (eq. 22);
+// E_dn = E_xt exp(−0.21 m), E_xt = 127.5 [1 + 0.034 cos(2π(J − 2)/365)] klx (eqs. 15, 19), m by
+// Kasten & Young 1989 at the zenith angle Z = 90° − α.
 double rp21_clear_sky_lux(double alpha_deg) { return 800.0 + 15500.0 * std::sqrt(std::sin(alpha_deg * kDeg)); }
 double rp21_clear_direct_normal_lux(double alpha_deg, int doy) {
   const double z = 90.0 - alpha_deg;
@@ -53,9 +53,9 @@ CaptureContext capture(double compass_azimuth_deg, double elevation_deg, double 
   return c;
 }
 
-// compass = map + orientation (DESIGN §3); beyond 2° a warning; beyond 10° the extracted light is
-// not the sun when time and orientation were given, and a data error when either was derived
-// from it.
+// compass = map + orientation (docs/conventions.md); beyond 2° a warning; beyond 10° the extracted
+// light is not the sun when time and orientation were given, and a data error when either was
+// derived from it.
 TEST(SkyReconstruction, TheComputedSunIsTurnedByTheOrientation) {
   CaptureContext c = capture(194.34, 39.89, 30.0);
   const ReconstructedSun s = reconstruct_sun(c, direction_from_deg(164.34, 39.89), "p.exr");

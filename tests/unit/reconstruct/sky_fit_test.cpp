@@ -1,5 +1,6 @@
 // The CIE sky fit (probe/reconstruct/sky_fit.h) against skies rendered with known coefficients (sky_render.h),
-// with and without occluders: issue 8's "luminance everywhere within 2 % of the truth".
+// with and without occluders: the reconstruction's required accuracy, "luminance everywhere within
+// 2 % of the truth".
 #include "probe/reconstruct/sky_fit.h"
 
 #include "probe/core/error.h"
@@ -68,8 +69,8 @@ std::vector<SkySample> samples_of(const Rendered& r, double clip = std::numeric_
   return sample_sky(r.img, r.layout, kRec709, 179.0, o);
 }
 
-// Why 2 %: issue 8's acceptance bound. Float pixels of an exact render: without occluders the
-// fit is limited only by Ceres' tolerances, so the errors measured are ~1e-4.
+// Why 2 %: the reconstruction's required accuracy. Float pixels of an exact render: without
+// occluders the fit is limited only by Ceres' tolerances, so the errors measured are ~1e-4.
 TEST(SkyFit, RecoversStandardAndCustomSkiesEverywhere) {
   struct Case {
     SkySpec sky;

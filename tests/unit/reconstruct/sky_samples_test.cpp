@@ -96,8 +96,9 @@ TEST(Reconstruct, AutomaticCalibrationIgnoresOccluders) {
   EXPECT_THROW(calibrate_auto({}, SkyModel(sky, sun)), DataError);
 }
 
-// Independent numbers: RP-21's own zenith-luminance table (sky-and-sun.md §4.2) against our
-// model scale E_kh / (E_h/L_z) for the 1973 clear sky; §4.2 shows they agree to 0.2 %.
+// Independent numbers: RP-21's own zenith-luminance table (IES RP-21-1984 eq. (25)) against
+// our model scale E_kh / (E_h/L_z) for the 1973 clear sky; they agree to 0.2 % (docs/formulas.md
+// §3.2).
 TEST(Reconstruct, ModelZenithLuminanceMatchesTheRp21Table) {
   for (double el : {10.0, 20.0, 30.0, 45.0, 60.0, 75.0}) {
     const double a = el * kPi / 180.0;
@@ -116,7 +117,7 @@ TEST(Reconstruct, ModelZenithLuminanceMatchesTheRp21Table) {
   EXPECT_EQ(daylight_condition(ies_sky_spec(IesSky::kPartlyCloudy)), IesSky::kPartlyCloudy);
 }
 
-// The time of day from the sun's elevation (issue 8: within 2 minutes): the instants found for
+// The time of day from the sun's elevation (required: within 2 minutes): the instants found for
 // the elevation at known times are those times, the right one chosen by azimuth or by morning.
 TEST(Reconstruct, TimeOfDayFromTheSunsElevation) {
   Site bryansk;

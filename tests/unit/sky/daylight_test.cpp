@@ -45,7 +45,7 @@ TEST(Daylight, SunSkyRatioTableReproduced) {
 
 TEST(Daylight, GenskyRatioColumnReproduced) {
   // gensky_ratio is radiometric (sun / 208, sky / 203 lm/W) and uses gensky's normsc() fit for
-  // the sky, which is within ±0.21 % of the exact integral we use (sky-and-sun.md §12.3), so
+  // the sky, which is within ±0.21 % of the exact integral we use (docs/formulas.md §9.3), so
   // 0.25 %; the 90° row is gensky's 87°.
   const testing::ReferenceTable t = testing::read_reference("sun_sky_ratio.tsv");
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -57,9 +57,9 @@ TEST(Daylight, GenskyRatioColumnReproduced) {
 }
 
 TEST(Daylight, ZenithTablesReproducedByIntegratingTheDistributions) {
-  // sky-and-sun.md §4.2: π / table(α) is E_h/L_z of the paired distribution. 0.3 % is the issue's
-  // acceptance; the table's 3 decimals alone are worth up to 0.12 % (0.0005 / 0.435), and that
-  // is the worst we measure (clear sky at 20°).
+  // IES RP-21-1984 eq. (25): π / table(α) is E_h/L_z of the paired distribution (docs/formulas.md
+  // §3.2). 0.3 % is the required accuracy; the table's 3 decimals alone are worth up to 0.12 %
+  // (0.0005 / 0.435), and that is the worst we measure (clear sky at 20°).
   for (int alt = 0; alt <= 90; alt += 5) {
     const double alpha = alt * kDeg;
     for (IesSky sky : {IesSky::kClear, IesSky::kPartlyCloudy, IesSky::kOvercast}) {

@@ -16,11 +16,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-// The reference tables give azimuths clockwise from north; with orientation 0 (DESIGN §3) that
-// is the map azimuth.
+// The reference tables give azimuths clockwise from north; with orientation 0 (docs/conventions.md)
+// that is the map azimuth.
 Vec3 from_alt_az_deg(double alt, double az) { return sky_direction(alt * kDeg, az * kDeg); }
 
-// E_h/L_z by the reference's own method (sky-and-sun.md §12): a lat-long sum with exact
+// E_h/L_z by the reference's own method (docs/formulas.md §9): a lat-long sum with exact
 // cosine-weighted band weights over the upper half of a 2H × H map.
 double latlong_horizontal(const SkyModel& m, int h) {
   const int w = 2 * h;
@@ -52,7 +52,7 @@ TEST(SkyModel, CieEhOverLzMatchesReferenceForAll15TypesAndAltitudes) {
       const double want = t.number(r, col);
       const SkyModel m(SkySpec::cie_standard(type), from_alt_az_deg(alt, 123.0));
       const double got = m.horizontal_factor_sr();
-      // The acceptance of issue 4.
+      // The required accuracy of the CIE skies' E_h/L_z.
       EXPECT_NEAR(got / want, 1.0, 1e-4) << "type " << type << " alt " << alt;
       // Tighter: the table is its 4096 × 2048 grid sum rounded to 5 decimals (±5e-6). That sum
       // differs from the exact integral by up to 9.5e-7 relative (type 15 at 5°, measured;
@@ -64,7 +64,7 @@ TEST(SkyModel, CieEhOverLzMatchesReferenceForAll15TypesAndAltitudes) {
 
 TEST(SkyModel, IntegralAgreesWithExtrapolatedLatLongSums) {
   // An independent check of the quadrature's 1e-7 claim: the exact-band lat-long sum converges
-  // as h² (sky-and-sun.md §12.3), so Richardson's (4 S(2h) − S(h))/3 from 512 and 1024 rows
+  // as h² (docs/formulas.md §9.3), so Richardson's (4 S(2h) − S(h))/3 from 512 and 1024 rows
   // removes the leading term; what is left was measured at ≤ 5e-9, hence 2e-8.
   const struct {
     SkySpec spec;
@@ -126,7 +126,7 @@ TEST(SkyModel, RelativeLuminanceMatchesReferenceValues) {
     EXPECT_NEAR(std::acos(std::clamp(sun.dot(view), -1.0, 1.0)) / kDeg, t.number(r, "gamma_deg"), 2e-6);
     for (const Column& c : columns) {
       const SkyModel m(c.spec, sun);
-      // The acceptance of issue 4 is 1e-6; we hold 1e-7: the table has 9 significant digits,
+      // The required accuracy is 1e-6; we hold 1e-7: the table has 9 significant digits,
       // and its random directions are printed to 1e-6° (≤ 3e-8 relative on the steepest
       // indicatrix). Measured worst: 1.9e-8.
       EXPECT_NEAR(m.relative_luminance(view) / t.number(r, c.name), 1.0, 1e-7)
@@ -155,7 +155,7 @@ TEST(SkyModel, EveryModelIsOneAtTheZenithAndZeroBelowTheHorizon) {
 }
 
 TEST(SkyModel, Type12ReproducesCie1973ClearSky) {
-  // sky-and-sun.md §1.3: 0.91 ≈ 1 − 10 e^{−3π/2} = 0.910167. §1.3 says the ratio stays within
+  // docs/formulas.md §1.3: 0.91 ≈ 1 − 10 e^{−3π/2} = 0.910167. §1.3 says the ratio stays within
   // 1 ± 1.1e-4, but that is not the bound: with δ = 1.67e-4 the ratio is
   // (1 + δ/f(γ)) / (1 + δ/f(Z_s)), f the 1973 indicatrix (0.977 … 11.36), so |ratio − 1| ≤
   // δ (1/0.977 − 1/11.36) = 1.57e-4 (reached for a high sun and γ ≈ 100°).

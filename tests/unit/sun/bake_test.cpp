@@ -78,7 +78,7 @@ TEST(Bake, DiskCarriesTheLightsIlluminance) {
 }
 
 TEST(Bake, ExtractionFindsTheBakedSunAgain) {
-  // The issue 6 extractor on a baked map: the same light back, within its own bounds (a quarter
+  // The extractor (extract.h) on a baked map: the same light back, within its own bounds (a quarter
   // pixel, 0.5 % of E⊥).
   const Layout layout(LayoutKind::kLatLong, 1024, 512);
   Image img = grey(layout);

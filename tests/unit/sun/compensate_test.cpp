@@ -14,7 +14,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-// IES RP-21 clear sky written out from reference/sky-and-sun.md §4.1, independently of
+// IES RP-21 clear sky written out from IES RP-21-1984 eqs. (15), (19), (22), independently of
 // daylight.cpp: E_dn = 127.5 klx · exp(−0.21 m) with the Kasten–Young air mass, and
 // E_kh = 0.8 + 15.5 √sin α klx.
 double rp21_clear_direct_normal_lux(double alpha_deg) {
@@ -79,7 +79,7 @@ TEST(Compensate, ModelRatiosReproduceTheReferenceTable) {
                 testing::half_last_digit(t.text(r, "IES_ratio_KY")) + 1e-12)
         << alpha << "°";
     // gensky_ratio is radiometric (× 203/208 from lux) with gensky's normsc() sky fit, ±0.21 %
-    // from the exact integral (sky-and-sun.md §12.3), hence 0.25 %.
+    // from the exact integral (docs/formulas.md §9.3), hence 0.25 %.
     EXPECT_NEAR(target_sun_sky_ratio(gensky, alpha) * 203.0 / 208.0 / t.number(r, "gensky_ratio"), 1.0, 2.5e-3)
         << alpha << "°";
     if (alpha >= 45.0) {

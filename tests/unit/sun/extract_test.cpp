@@ -1,4 +1,4 @@
-// Acceptance tests of bright-source extraction (issue 6): round trips through probe-sky's
+// Acceptance tests of bright-source extraction (Valiev et al. §2): round trips through probe-sky's
 // renderer, whose sun disk carries exactly E_dn (sky_render.h), so every number here is checked
 // against the truth the scene was built with, never against the extractor's own output.
 #include "probe/sun/extract.h"
@@ -131,8 +131,8 @@ double source_extent_rad(const CutSource& c, const Layout& layout) {
 
 // The balance original = cut map + lights on the six normals. Why some normals are set apart: a
 // directional light gives E·max(0, n·d) at its centroid, so it matches its pixels only on normals
-// that see the whole source (DESIGN §7: "to within the source's angular size"); a source that
-// straddles a normal's horizon (|n·d| < sin extent) can only be bounded there, by what the
+// that see the whole source (docs/formulas.md §10: "to within the source's angular size"); a source
+// that straddles a normal's horizon (|n·d| < sin extent) can only be bounded there, by what the
 // source carries across that horizon, E·sin(extent). ±Y are never straddled: sources stay
 // above the horizon.
 struct Balance {

@@ -80,8 +80,8 @@ struct CaptureContext {
 };
 
 // Resolves the capture of a probe whose extracted sun stands at map azimuth/elevation
-// (degrees, map frame, DESIGN §3). The time: --time ISO 8601 (with --date a UsageError); a
-// clock --time on --date or on the file's local capture date, in the zone; else the file's
+// (degrees, map frame, docs/conventions.md). The time: --time ISO 8601 (with --date a UsageError);
+// a clock --time on --date or on the file's local capture date, in the zone; else the file's
 // capture time; else, on --date, the instant the sun reaches the extracted elevation, the
 // crossing picked by the azimuth the known orientation (--orientation, else a non-zero
 // probe:orientation in the file) implies, or by `morning` (ambiguous: UsageError listing both).

@@ -98,8 +98,8 @@ std::vector<ElevationCrossing> times_at_elevation(const UtcInstant& from, double
                                                   bool apparent = true,
                                                   const TimeScales& scales = {});
 
-// A probe's orientation (compass azimuth of the map's centre column, DESIGN §3) from the sun's
-// map azimuth and its true compass azimuth, wrapped to (−180, 180].
+// A probe's orientation (compass azimuth of the map's centre column, docs/conventions.md) from the
+// sun's map azimuth and its true compass azimuth, wrapped to (−180, 180].
 double orientation_from_sun(double map_azimuth_deg, double compass_azimuth_deg);
 
 }  // namespace probe

@@ -1,5 +1,6 @@
 // 8-bit display previews of a scene-linear probe through the OCIO config's display/view
-// transform (DESIGN §2: previews go through OpenColorIO; writing them needs the OIIO plugin).
+// transform (docs/architecture.md: previews go through OpenColorIO; writing them needs the OIIO
+// plugin).
 #pragma once
 
 #include "probe/core/image.h"

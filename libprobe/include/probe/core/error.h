@@ -1,5 +1,5 @@
-// Typed errors thrown by libprobe; the CLI wrapper maps each to one exit status (DESIGN §6).
-// Every message names the file it is about when there is one.
+// Typed errors thrown by libprobe; the CLI wrapper maps each to one exit status
+// (docs/conventions.md). Every message names the file it is about when there is one.
 #pragma once
 
 #include <stdexcept>
@@ -7,7 +7,7 @@
 
 namespace probe {
 
-// Exit statuses of every tool (sysexits.h values; DESIGN §6, man page EXIT STATUS).
+// Exit statuses of every tool (sysexits.h values; docs/conventions.md, man page EXIT STATUS).
 enum ExitCode : int {
   kExitOk = 0,
   kExitCheckFailed = 1,

@@ -1,5 +1,6 @@
 // An in-memory probe: three planar float channels (scene-linear RGB) plus the metadata that
-// travels between tools (DESIGN §5). Planes are row-major, row 0 at the top of the image.
+// travels between tools (docs/conventions.md, Image metadata). Planes are row-major, row 0 at the
+// top of the image.
 #pragma once
 
 #include <array>

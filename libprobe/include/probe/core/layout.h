@@ -1,5 +1,5 @@
-// Panoramic layouts (DESIGN §3): each maps image points to world directions and back, and
-// gives every pixel its exact solid angle and exact cosine-weighted (horizontal) weight.
+// Panoramic layouts (docs/conventions.md, Layouts): each maps image points to world directions and
+// back, and gives every pixel its exact solid angle and exact cosine-weighted (horizontal) weight.
 // World frame: right-handed, +Y up; the lat-long centre column looks along −Z, +X to its right.
 // Pixel (i, j) covers the image square [i, i+1] × [j, j+1]; its centre is (i + ½, j + ½).
 #pragma once

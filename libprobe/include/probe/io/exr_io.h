@@ -1,5 +1,6 @@
 // OpenEXR through the OpenEXR library itself (not OIIO): the fast path for probes. Reads stream
-// in strips of whole compression blocks; writes carry DESIGN §5's probe:* attributes.
+// in strips of whole compression blocks; writes carry the probe:* attributes
+// (docs/conventions.md, Image metadata).
 #pragma once
 
 #include "probe/io/codec.h"

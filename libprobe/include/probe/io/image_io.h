@@ -1,5 +1,6 @@
 // Reading and writing probes in any supported format, with the checks every tool applies:
-// format sniffing, NaN/Inf and negative pixels, LDR refusal, and atomic outputs (DESIGN §6).
+// format sniffing, NaN/Inf and negative pixels, LDR refusal, and atomic outputs
+// (docs/conventions.md, Command line).
 #pragma once
 
 #include "probe/io/codec.h"
@@ -93,8 +94,9 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
-// The outputs of one run, committed all or none (DESIGN §6): each is created when added, so an
-// unwritable target fails before the work (73); two outputs that are the same file are refused
+// The outputs of one run, committed all or none (docs/conventions.md): each is created when added,
+// so an unwritable target fails before the work (73); two outputs that are the same file are
+// refused
 // (64); commit() first flushes every temporary to disk, then renames them in the order added,
 // the written-through ones (standard output, devices) last. Destroyed uncommitted, it removes
 // every temporary and no target changes. (A rename that fails after another succeeded cannot be

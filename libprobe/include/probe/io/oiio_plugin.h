@@ -23,9 +23,9 @@ class FormatPlugin {
   // decodable / other channel counts / corrupt rows (from read_rows), UsageError no such subimage.
   virtual std::unique_ptr<RowSource> open(const std::string& path, int subimage) = 0;
   // Writes img as scene-linear float (half only for OpenEXR with opt.half) to exactly path, the
-  // format chosen by its extension; metadata per DESIGN §5 where the format can carry it (TIFF:
-  // as JSON in ImageDescription). Throws UsageError for an unknown extension or a format without
-  // float pixels, IoError(73) cannot create, IoError(74) write failure.
+  // format chosen by its extension; metadata per docs/conventions.md where the format can carry it
+  // (TIFF: as JSON in ImageDescription). Throws UsageError for an unknown extension or a format
+  // without float pixels, IoError(73) cannot create, IoError(74) write failure.
   virtual void write(const std::string& path, const Image& img, const WriteOptions& opt) = 0;
   // Writes an 8-bit RGB image (display-referred, already transformed; width × height × 3 bytes,
   // row 0 at the top) as PNG/JPEG (quality 90)/... by extension, to exactly path. Errors as write.

@@ -1,6 +1,6 @@
-// The lights document that passes between tools (DESIGN §5, format "probe-lights/1"): directional
-// lights extracted from or added to a probe, with the probe they belong to and a history.
-// Unknown keys, at any level we model, survive a read–modify–write.
+// The lights document that passes between tools (format "probe-lights/1", docs/conventions.md):
+// directional lights extracted from or added to a probe, with the probe they belong to and a
+// history. Unknown keys, at any level we model, survive a read–modify–write.
 #pragma once
 
 #include "probe/core/layout.h"
@@ -18,7 +18,7 @@ class AtomicOutput;
 
 inline constexpr const char* kLightsFormat = "probe-lights/1";
 
-// Direction (world frame, DESIGN §3) of map azimuth φ and elevation e, both in degrees.
+// Direction (world frame, docs/conventions.md) of map azimuth φ and elevation e, both in degrees.
 Vec3 direction_from_deg(double azimuth_deg, double elevation_deg);
 // Map azimuth in (−180°, 180°] and elevation in [−90°, 90°] of a direction (need not be unit).
 void azimuth_elevation_deg(const Vec3& d, double* azimuth_deg, double* elevation_deg);
@@ -26,7 +26,7 @@ void azimuth_elevation_deg(const Vec3& d, double* azimuth_deg, double* elevation
 struct Light {
   std::string type = "directional";
   std::string kind = "sun";             // "sun" or "bright-source"
-  double azimuth_deg = 0.0;             // map azimuth (DESIGN §3), not compass
+  double azimuth_deg = 0.0;             // map azimuth (docs/conventions.md), not compass
   double elevation_deg = 0.0;
   Vec3 direction{0.0, 1.0, 0.0};        // unit, world frame; consistent with the angles
   double illuminance_lux = 0.0;         // on a surface facing the light (normal incidence)
@@ -41,7 +41,7 @@ struct Light {
   bool baked = false;
   nlohmann::ordered_json extra = nlohmann::ordered_json::object();  // keys we do not model
 
-  // Horizontal illuminance it adds: E⊥ · sin(elevation), 0 below the horizon (DESIGN §4).
+  // Horizontal illuminance it adds: E⊥ · sin(elevation), 0 below the horizon (docs/conventions.md).
   double horizontal_illuminance_lux() const;
 };
 

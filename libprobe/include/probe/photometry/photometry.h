@@ -1,5 +1,5 @@
-// Photometry of a probe (DESIGN §4): the nits-per-unit rules, and one streaming pass that
-// integrates luminance and illuminance with each layout's exact pixel weights.
+// Photometry of a probe (docs/conventions.md, Units): the nits-per-unit rules, and one streaming
+// pass that integrates luminance and illuminance with each layout's exact pixel weights.
 // Every integral here is in pixel units; multiply by nits-per-unit K for cd/m² and lux.
 #pragma once
 
@@ -12,7 +12,8 @@
 
 namespace probe {
 
-// Radiance's luminous efficacy of its "white" (lm/W), the default nits per unit (DESIGN §4).
+// Radiance's luminous efficacy of its "white" (lm/W), the default nits per unit (Radiance
+// src/common/color.h WHTEFFICACY).
 inline constexpr double kRadianceEfficacy = 179.0;
 
 struct NitsChoice {
@@ -22,10 +23,10 @@ struct NitsChoice {
   std::string rule = "default-179";
 };
 
-// DESIGN §4's order: --nits-per-unit K; --calibrate-lux E (needs the upper hemisphere's
-// horizontal illuminance in pixel units, horizontal_units); the file's own probe:nitsPerUnit
-// (written by our tools, so chains need no flags); EXR whiteLuminance; Radiance 179/EXPOSURE;
-// otherwise 179. Throws UsageError for both options at once or non-positive values, and
+// The order (docs/conventions.md, Units): --nits-per-unit K; --calibrate-lux E (needs the upper
+// hemisphere's horizontal illuminance in pixel units, horizontal_units); the file's own
+// probe:nitsPerUnit (written by our tools, so chains need no flags); EXR whiteLuminance; Radiance
+// 179/EXPOSURE; otherwise 179. Throws UsageError for both options at once or non-positive values, and
 // DataError when calibration meets a black sky.
 NitsChoice choose_nits(const ImageMeta& meta, std::optional<double> option_nits,
                        std::optional<double> calibrate_lux, double horizontal_units);

@@ -1,7 +1,7 @@
 // A cut probe's sun and sky rebuilt from a standard or fitted sky model calibrated through a sky
-// point (seed §4, second method; DESIGN §7), given where, when and which way it was taken: the
-// steps of probe-reconstruct, each returning what the report shows.
-// Invariant: luminances cd/m², illuminances lux; directions world (DESIGN §3).
+// point (Valiev et al. §4, second method; docs/formulas.md §12), given where, when and which way it
+// was taken: the steps of probe-reconstruct, each returning what the report shows.
+// Invariant: luminances cd/m², illuminances lux; directions world (docs/conventions.md).
 #pragma once
 
 #include "probe/capture/capture_context.h"

@@ -20,7 +20,7 @@ struct SkyFitOptions {
   int max_iterations = 200;
 };
 
-// Physical ranges of the CIE S 011 table (reference/sky-and-sun.md §1.2), the fit's bounds.
+// Physical ranges of the CIE S 011/E:2003 Table 1 (docs/formulas.md §1.2), the fit's bounds.
 struct CieBounds {
   static constexpr double kAMin = -1.0, kAMax = 4.0;
   static constexpr double kBMin = -1.0, kBMax = -0.15;

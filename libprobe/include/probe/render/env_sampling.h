@@ -1,4 +1,4 @@
-// Importance sampling of a probe as an environment light (issue 9): a piecewise-constant 2-D
+// Importance sampling of a probe as an environment light: a piecewise-constant 2-D
 // distribution over its pixels, proportional to luminance × solid angle, built once, O(log n) per
 // sample (a marginal CDF over rows, then the row's conditional CDF).
 //

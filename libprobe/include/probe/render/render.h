@@ -1,4 +1,4 @@
-// Reference renderer (issue 9): a sphere of radius 1 resting on the ground plane y = 0 (centre
+// Reference renderer: a sphere of radius 1 resting on the ground plane y = 0 (centre
 // (0, 1, 0)), a pinhole camera aimed at the centre, lit by a probe (any layout, nearest-pixel
 // lookup) and directional lights. Monte Carlo path tracing with next-event estimation; the
 // environment is sampled by EnvSampler and by the BSDF, combined by the power heuristic (MIS).

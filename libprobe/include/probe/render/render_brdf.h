@@ -1,4 +1,4 @@
-// Tabulated BRDFs in the paper's coordinates (seed §2): σ, the angle between the incident (light)
+// Tabulated BRDFs in the coordinates of Valiev et al. §2: σ, the angle between the incident (light)
 // direction and the normal; ϑ, the angle between the mirror direction of the incident one and
 // the view direction; φ, the rotation of the view direction about the mirror direction, from the
 // plane of incidence (0 towards the normal's side of the plane, growing towards n × incident).

@@ -1,6 +1,6 @@
 // Absolute daylight: IES RP-21-1984 daylight availability (extraterrestrial, direct and sky
 // illuminance, zenith luminance, the sun:sky ratio), air masses, and the sun disk's size and
-// luminance (reference/sky-and-sun.md §4, §5, §11). Angles in radians, illuminance in lux.
+// luminance (docs/formulas.md §3, §4, §6, §8). Angles in radians, illuminance in lux.
 #pragma once
 
 #include "probe/sky/sky_model.h"
@@ -44,7 +44,7 @@ double ies_direct_normal_lux(IesSky sky, double solar_altitude_rad, const Daylig
 // Sky (diffuse) horizontal illuminance (lx), RP-21 eq. (22): A + B sin^C α klx; clear 0.8, 15.5,
 // 0.5; partly cloudy 0.3, 45.0, 1.0; overcast 0.3, 21.0, 1.0.
 double ies_sky_horizontal_lux(IesSky sky, double solar_altitude_rad);
-// The RP-21 zenith-luminance ratio table (sky-and-sun.md §4.2) in its own units, foot-lamberts
+// The RP-21 zenith-luminance ratio table (IES RP-21-1984 eq. (25)) in its own units, foot-lamberts
 // per foot-candle, interpolated linearly in α between its 5° nodes; overcast 1.286 (= 9/7).
 double ies_zenith_ratio_fl_per_fc(IesSky sky, double solar_altitude_rad);
 // Zenith luminance (cd/m²) = E_kh × table / π (the fL/fc → SI conversion, §4.2).
@@ -75,10 +75,10 @@ struct IesDaylight {
 };
 IesDaylight ies_daylight(IesSky sky, double solar_altitude_rad, const DaylightOptions& options = {});
 
-// Radiance gensky +s (CIE 1973 clear sky with sun) as photometric quantities (gensky.c,
-// sky-and-sun.md §3, §5): the sun is lowered to 87° when higher, as gensky does; zenith luminance
-// (1.376 T − 1.81) tan α + 0.38 kcd/m²; sun luminance 1.5e9 (1.147 − 0.147 / max(sin α, 0.16))
-// cd/m² over 6e-5 sr. The sky's horizontal illuminance uses our exact E_h/L_z where gensky uses
+// Radiance gensky +s (CIE 1973 clear sky with sun) as photometric quantities (Radiance
+// src/gen/gensky.c; docs/formulas.md §4): the sun is lowered to 87° when higher, as gensky does;
+// zenith luminance (1.376 T − 1.81) tan α + 0.38 kcd/m²; sun luminance
+// 1.5e9 (1.147 − 0.147 / max(sin α, 0.16)) cd/m² over 6e-5 sr. The sky's horizontal illuminance uses our exact E_h/L_z where gensky uses
 // its normsc() fit (±0.2 %, §12.3). Multiply sun_sky_ratio() by 203/208 for the ratio of the
 // radiometric values gensky writes (SKYEFFICACY / SUNEFFICACY).
 struct GenskyClearDaylight {

@@ -1,6 +1,6 @@
 // Perez all-weather sky (Perez, Seals & Michalsky 1993, Solar Energy 50:235; erratum 51:423):
 // sky clearness ε and brightness Δ from measured irradiance or illuminance, and the model's
-// a…e from (ε, Δ, solar zenith), with Radiance gendaylit's clamps (reference/sky-and-sun.md §7).
+// a…e from (ε, Δ, solar zenith), with Radiance gendaylit's clamps (docs/formulas.md §5).
 #pragma once
 
 #include "probe/sky/sky_model.h"

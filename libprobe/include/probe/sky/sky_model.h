@@ -26,7 +26,7 @@ struct SkyCoefficients {
   double a = 0, b = 0, c = 0, d = 0, e = 0;
 };
 
-// The 15 standard types of CIE S 011 Table 1 (reference/sky-and-sun.md §1.2). Throws
+// The 15 standard types of CIE S 011/E:2003 Table 1 (docs/formulas.md §1.2). Throws
 // UsageError unless 1 ≤ type ≤ 15.
 SkyCoefficients cie_standard_coefficients(int type);
 
@@ -55,7 +55,7 @@ SkySpec parse_sky_spec(std::string_view text);
 // The accepted names, for --help and error messages.
 std::string sky_spec_names();
 
-// World direction (DESIGN §3: +Y up, map azimuth clockwise from −Z seen from above) of
+// World direction (docs/conventions.md: +Y up, map azimuth clockwise from −Z seen from above) of
 // elevation and map azimuth in radians: (sin φ cos e, sin e, −cos φ cos e).
 Vec3 sky_direction(double elevation_rad, double azimuth_rad);
 
@@ -80,8 +80,9 @@ class SkyModel {
   bool made_uniform() const { return made_uniform_; }
 
   // L/L_z in the world direction dir (unit length, not checked). 0 for dir.y < 0; on the
-  // horizon (dir.y = 0) the limit, as in reference/data/sky_reference_values.tsv. The per-pixel
-  // path: at most one acos and two exp, 11–23 ns a call (intermediate sky 37 ns; -O2, Xeon).
+  // horizon (dir.y = 0) the limit, as in tests/data/reference/sky_reference_values.tsv. The
+  // per-pixel path: at most one acos and two exp, 11–23 ns a call (intermediate sky 37 ns; -O2,
+  // Xeon).
   double relative_luminance(const Vec3& dir) const;
   // The same from the cosine of the element's zenith angle and its angle to the sun (radians).
   double relative_luminance(double cos_zenith, double gamma_rad) const;

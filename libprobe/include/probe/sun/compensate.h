@@ -1,7 +1,7 @@
-// Sun compensation (the paper's §4 first method, DESIGN §7): decide whether an extracted light
-// is the sun and under-estimated, and scale it so that its horizontal illuminance is R × the
-// sky's (the cut map's upper hemisphere). Invariant: only illuminance and rgb_irradiance of the
-// one light change, by one common factor; its direction, colour and every other light stay.
+// Sun compensation (Valiev et al. §4, first method; docs/formulas.md §11): decide whether an
+// extracted light is the sun and under-estimated, and scale it so that its horizontal illuminance
+// is R × the sky's (the cut map's upper hemisphere). Invariant: only illuminance and rgb_irradiance
+// of the one light change, by one common factor; its direction, colour and every other light stay.
 #pragma once
 
 #include "probe/photometry/lights.h"
@@ -16,7 +16,8 @@
 namespace probe {
 
 // Sky models with an absolute sun, whose sun : sky horizontal ratio depends on solar altitude
-// (reference/sky-and-sun.md §5, data/sun_sky_ratio.tsv).
+// (IES RP-21-1984 eqs. (19), (20), (22); docs/formulas.md §4,
+// tests/data/reference/sun_sky_ratio.tsv).
 enum class RatioModel {
   kIesClear,         // IES RP-21 clear: E_dn = E_xt exp(−0.21 m), E_kh = 0.8 + 15.5 √sin α klx
   kIesPartlyCloudy,  // IES RP-21 partly cloudy: exp(−0.80 m), 0.3 + 45 sin α klx

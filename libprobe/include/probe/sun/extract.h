@@ -1,5 +1,5 @@
-// Bright-source extraction (the paper's §2, DESIGN §7): find the sun and other small bright
-// sources of a probe, cut them down to the surrounding sky and replace them by directional
+// Bright-source extraction (Valiev et al. §2; docs/formulas.md §10): find the sun and other small
+// bright sources of a probe, cut them down to the surrounding sky and replace them by directional
 // lights that carry exactly what was removed.
 //
 // The three coefficients, from each 45° × 45° segment of the sphere (8 azimuth sectors × 2
@@ -14,7 +14,7 @@
 //       A clear CIE sky is brightest just around the sun, at ~11× (types 11–12) to ~17× (type
 //       15) the zenith, and rarely more than ~8× its segment's median; 20 keeps that circumsolar
 //       glow, bright clouds and noise out, while real suns stand 10³–10⁵ above the sky even
-//       when clipped or under-exposed (measured on the probes in shared/probes, man page).
+//       when clipped or under-exposed (measured on real outdoor probes, man page).
 //   (3) source minimum  T_min  = min_factor · B            (default 4)
 //       Low enough to take a clipped sun's bloom and a disc's anti-aliased rim (a pixel 1 %
 //       covered by a 1.6·10⁹ cd/m² disc is still 10³ above the sky), high enough that the
