@@ -1,6 +1,6 @@
 # probe-compensate: exit codes, the decision of --mode auto with its reasons (a
 # correctly exposed sun left alone, an under-exposed or clipped one compensated, a lamp and the
-# interior probes refused), the issue's acceptance numbers measured from the files alone, the
+# interior probes refused), the acceptance numbers measured from the files alone, the
 # round trips through probe-sky's truth, baking, and the pipelines of the man page.
 set(X probe-compensate)
 set(REL "sh ${CMAKE_CURRENT_SOURCE_DIR}/rel.sh")
@@ -68,7 +68,7 @@ cli_test(compensate.force-without-sun RC 65
   STDERR "\"in.l.json\": --mode force: the lights document has no lights. name the light to compensate with --light N"
   CHECK "${NO_LEFTOVERS}")
 
-# The issue's acceptance: with --ratio 4 the sun : sky horizontal ratio is 4.000 ± 0.1 %,
+# The required accuracy: with --ratio 4 the sun : sky horizontal ratio is 4.000 ± 0.1 %,
 # measured from the files alone: probe-range on the cut map, the sun of the lights JSON.
 foreach(alt 20 35 60)
   cli_test(compensate.ratio-4-from-files-${alt} RC 0
@@ -76,10 +76,10 @@ foreach(alt 20 35 60)
     CHECK "${REL} $(awk -v a=$(${LSUN} horizontal ok.json) -v b=$(${C_RANGE_H} ok.r.json) 'BEGIN{print a / b}') 4 0.001 && ${C_NO_TEMP}")
 endforeach()
 
-# Round trips (the issue's): IES clear skies at 10°–80° with the sun under-exposed ×1/5 or
+# Round trips (as required): IES clear skies at 10°–80° with the sun under-exposed ×1/5 or
 # clipped at a camera maximum (1e5 pixel units: 1.8e7 cd/m², where the disk has ~1e9) →
 # extract → compensate with the matching model (the default, ies-clear): the sun's
-# illuminance within the issue's 2 % of probe-sky's E_dn. 2 % also bounds the extraction's
+# illuminance within the required 2 % of probe-sky's E_dn. 2 % also bounds the extraction's
 # quarter-pixel direction at 10°, where the ratio changes by 17 % a degree.
 foreach(alt 10 20 35 50 65 80)
   foreach(defect scale clip)

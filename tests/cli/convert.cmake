@@ -17,7 +17,7 @@ foreach(to cube-vcross cube-hcross cube-strip mirrorball angular)
     CHECK "test -s x.exr && test -s back.exr")
 endforeach()
 
-# Why 0.5 %: the issue's round-trip bound for smooth skies; the sample has a sun at 10°.
+# Why 0.5 %: the required round-trip bound for smooth skies; the sample has a sun at 10°.
 cli_test(convert.roundtrip-illuminance RC 0
   CMD "${C} ${SAMPLE} --json -o same.exr > a.json && ${C} ${SAMPLE} --to cube-vcross -o c.exr && ${C} c.exr --to latlong --width 1024 --json -o back.exr > b.json && cat a.json b.json"
   STDOUT "horizontal_illuminance"

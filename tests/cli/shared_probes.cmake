@@ -13,7 +13,7 @@ foreach(p ${SHARED_PROBES})
     STDOUT "^(probe-convert: warning: [^\n]*alpha channel ignored\n)?{\"input\".*\"output_layout\":\"latlong\"[^\n]*\n$")
 endforeach()
 
-# Why 1 %: the issue's bound; the cube and lat-long files are resamplings of one capture.
+# Why 1 %: the required bound; the cube and lat-long files are resamplings of one capture.
 foreach(pair Kerner Stage)
   set(cube ${SHARED}/probes/openexr-images_${pair}EnvCube.exr)
   set(ll ${SHARED}/probes/openexr-images_${pair}EnvLatLong.exr)

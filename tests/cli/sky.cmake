@@ -1,5 +1,5 @@
 # probe-sky: the truth it writes is what probe-range measures, and the sun's energy is exact at
-# any resolution. Why 0.1 %: the issue's bound; the sky is sampled at 2×2 points per pixel.
+# any resolution. Why 0.1 %: the required bound; the sky is sampled at 2×2 points per pixel.
 set(S probe-sky)
 # Numbers are picked out of the JSON with sed (the lights writer puts one key per line); rel.sh
 # compares them. (No ';' in these strings: CMake would split them into lists.)
@@ -27,7 +27,7 @@ foreach(w 256 1024 4096)
     CMD "${S} -q --ground-albedo 0 --sun-elevation 25 --width ${w} --float -o s.exr --truth t.json && ${S} -q --ground-albedo 0 --sun-elevation 25 --width ${w} --float --no-sun -o n.exr && probe-range --json s.exr > a.json && probe-range --json n.exr > b.json"
     CHECK "${REL} $(awk -v a=$(${GET_MEAN} a.json) -v b=$(${GET_MEAN} b.json) 'BEGIN{print (a-b)*4*3.14159265358979}') $(${GET_EDN}) 0.001")
 endforeach()
-# Horizontal illuminance, sky and sun together, at the issue's widths (16k is left to bench/:
+# Horizontal illuminance, sky and sun together, at the required widths (16k is left to bench/:
 # it takes minutes on two cores). Below 1k a sub-pixel sun's cos θ is only known to the pixel.
 foreach(w 1024 4096)
   cli_test(sky.truth-matches-range-${w} RC 0

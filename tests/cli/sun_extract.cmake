@@ -68,8 +68,8 @@ cli_test(sun-extract.stdin RC 0 CMD "cat ${SAMPLE} | ${X} --json -" STDOUT "^{\"
 cli_test(sun-extract.max-lights-0 RC 0 CMD "${X} --max-lights 0 ${SAMPLE}" STDOUT "no light: 1 source found, all left in the map")
 
 # probe-sky round trips, against the truth probe-sky writes (1k, float, map azimuth = compass at
-# orientation 0). Why the tolerances: the issue's — direction within a quarter pixel (0.088° at
-# 1k), illuminance within 0.5 % of E_dn, energy conserved within 0.1 %.
+# orientation 0). Why the tolerances: the required ones — direction within a quarter pixel (0.088°
+# at 1k), illuminance within 0.5 % of E_dn, energy conserved within 0.1 %.
 set(SKY_1K "probe-sky -q --width 1024 --float --truth ok.t.json -o in.exr")
 cli_test(sun-extract.sky-round-trip RC 0
   CMD "${SKY_1K} --model cie:11 --sun-elevation 40 --sun-azimuth 123 && ${X} --json in.exr > ok.json"
@@ -128,7 +128,7 @@ foreach(type 1 3 5)
 endforeach()
 
 # The real probes, after MANIFEST.tsv: where its sun_visible column starts with "yes", a light
-# of kind sun within 1° (the issue's bound) of the brightest pixel probe-range finds (the cube
+# of kind sun within 1° (the required bound) of the brightest pixel probe-range finds (the cube
 # strip is turned into lat-long for that: its pixel centres are not the lat-long formula); where
 # it starts with "no", no light of kind sun. Not vendored: without them, no tests (a package build).
 set(MANIFEST ${SHARED}/probes/MANIFEST.tsv)

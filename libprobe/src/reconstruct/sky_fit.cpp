@@ -24,7 +24,8 @@ struct SampleGeometry {
   double log_obs = 0;  // ln of the map's luminance
 };
 
-// ln L(a…e, ln L_z) − ln L_map for one sample. L/L_z = f(γ) φ(Z) / (f(Z_s) φ(0)) (§1.1).
+// ln L(a…e, ln L_z) − ln L_map for one sample. L/L_z = f(γ) φ(Z) / (f(Z_s) φ(0)) (docs/formulas.md
+// §1.1).
 struct CieLogResidual {
   CieLogResidual(const SampleGeometry& g, double zs) : g_(g), zs_(zs), cos2zs_(std::cos(zs) * std::cos(zs)) {}
   template <typename T>

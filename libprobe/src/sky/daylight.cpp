@@ -102,7 +102,8 @@ double ies_zenith_ratio_fl_per_fc(IesSky sky, double solar_altitude_rad) {
 }
 
 double ies_zenith_luminance_nits(IesSky sky, double solar_altitude_rad) {
-  // Why: the table is in fL/fc; 1 fL = (1/π) cd/ft², so L_z [cd/m²] = E_kh [lx] × table / π (§4.2).
+  // Why: the table is in fL/fc; 1 fL = (1/π) cd/ft², so L_z [cd/m²] = E_kh [lx] × table / π
+  // (docs/formulas.md §3.2).
   return ies_sky_horizontal_lux(sky, solar_altitude_rad) *
          ies_zenith_ratio_fl_per_fc(sky, solar_altitude_rad) / kPi;
 }

@@ -775,7 +775,7 @@ TEST(LayoutSky, AnalyticSkiesGiveTheirHorizontalIlluminance) {
     // L = 1 + 2 sin e + sin² e cos φ: the cos φ term integrates to 0, E_h = 2π (½ + ⅔) = 7π/3;
     // the ground of 0.3 gives E_down = 0.3 π.
     const Illuminance b = render(l, patterned);
-    // Why 1e-3: the acceptance. Evaluating L at pixel centres is a midpoint rule, so
+    // Why 1e-3: the required accuracy. Evaluating L at pixel centres is a midpoint rule, so
     // the error is O(pixel²), ~1e-5 here; the horizon (where L jumps) costs most.
     EXPECT_NEAR(static_cast<double>(a.up) / (7 * kPi / 9), 1.0, 1e-3);
     EXPECT_NEAR(static_cast<double>(b.up) / (7 * kPi / 3), 1.0, 1e-3);

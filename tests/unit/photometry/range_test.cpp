@@ -144,7 +144,7 @@ TEST(Range, HalfCeilingOnlyForHalfFiles) {
   EXPECT_EQ(analyse(img, layout, 1.0, 4, false).defects.at_half_ceiling, 0u);
 }
 
-// The acceptance: on the real lat-long probes the figures agree with an independent
+// The required accuracy: on the real lat-long probes the figures agree with an independent
 // solid-angle-weighted computation (band solid angles written out here, not taken from Layout)
 // within 0.1 %. Why 0.1 %: percentiles are not compared (histogram), and the rest are sums that
 // differ only by rounding.

@@ -105,7 +105,7 @@ TEST(Render, FurnaceLambertianSphereIsAlbedoTimesRadiance) {
       ASSERT_GT(sm.n, 500);
       const double sd = sm.se * std::sqrt(sm.n);  // the pixels' spread
       // ρ·L = 1. The pixels are independent estimates: their mean within 5 standard errors and
-      // at most the 0.5 %; each pixel within 6 sd of the pixel spread.
+      // at most the required 0.5 %; each pixel within 6 sd of the pixel spread.
       EXPECT_NEAR(sm.mean, 1.0, std::min(5e-3, 5 * sm.se)) << "sd " << sd;
       EXPECT_LT(sd, 0.05);  // 256 spp: a few % per pixel
       for (int y = 0; y < s.height; ++y)
@@ -147,7 +147,7 @@ TEST(Render, DirectionalLightFollowsTheCosineLaw) {
   EXPECT_GT(checked, 1000);
 }
 
-// At 128² and at the 512² (edge width ≤ 2 px): every pixel between lit and dark has the
+// At 128² and at the required 512² (edge width ≤ 2 px): every pixel between lit and dark has the
 // geometric shadow edge in it or in a neighbour.
 class DeltaSunShadow : public ::testing::TestWithParam<int> {};
 
@@ -268,7 +268,7 @@ TEST(Render, IrradianceMatchesPhotometryAndLights) {
       for (const Vec3& p : {Vec3(0, 2, 0), Vec3(-100 * 0.3, 0, 100 * 0.2)}) {
         const auto e = scene.irradiance(p, Vec3(0, 1, 0), mode == SamplingMode::kMis ? 200000 : 500000, 5);
         const double got = kW[0] * e[0] + kW[1] * e[1] + kW[2] * e[2];
-        // MIS: 1 %, the issue's --validate tolerance (its noise here is ~0.2 %). BSDF only: 4
+        // MIS: 1 %, the required --validate tolerance (its noise here is ~0.2 %). BSDF only: 4
         // standard errors of the hot pixel's share (about 4 % at 5e5 samples) plus 0.3 % for the rest.
         const double n = mode == SamplingMode::kMis ? 0 : 5e5;
         const double tol = mode == SamplingMode::kMis ? 0.01 : 4 * (hot_e / want) / std::sqrt(n * q) + 3e-3;
@@ -346,7 +346,7 @@ TEST(Render, MicrofacetEstimatorsAgree) {
 
 // A disk sun's penumbra on the ground: the rendered direct light against the visible fraction
 // of the disk, computed here by a 100 × 100 midpoint rule over the cap and ray-sphere tests. A
-// wide 1.5° disk at 96², and the real sun (0.27°) at the 512², whose penumbra is a few
+// wide 1.5° disk at 96², and the real sun (0.27°) at the required 512², whose penumbra is a few
 // pixels wide: its width is checked through the pixels' visible fractions and through the
 // sum over the penumbra, which the per-pixel noise cannot hide.
 struct PenumbraCase {
@@ -523,7 +523,7 @@ TEST(Render, FurnaceClearDielectricSphereIsInvisible) {
     }
 }
 
-// The noise claim with good map sampling: a sun left in the map renders about as
+// The noise claim with good map sampling: a sun left in the map renders about as
 // cleanly as the same sun extracted as a delta light. A 0.5° sun (5·10⁴ × the sky) in a 512²
 // map; the same map with the sun's pixels set to the sky and the sun a light of the irradiance
 // they held. RMSE at 32 spp against each one's 512-spp reference: with light splitting the

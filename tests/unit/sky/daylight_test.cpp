@@ -73,7 +73,7 @@ TEST(Daylight, ZenithTablesReproducedByIntegratingTheDistributions) {
 }
 
 TEST(Daylight, ZenithLuminanceUsesSiUnitsAndInterpolates) {
-  // §4.2: L_z = E_kh × table / π, not E_kh × table (Rogreis/DLN's mistake).
+  // docs/formulas.md §3.2: L_z = E_kh × table / π, not E_kh × table (Rogreis/DLN's mistake).
   const double a45 = 45 * kDeg;
   EXPECT_DOUBLE_EQ(ies_zenith_luminance_nits(IesSky::kClear, a45),
                    ies_sky_horizontal_lux(IesSky::kClear, a45) * 0.648 / kPi);
@@ -87,7 +87,7 @@ TEST(Daylight, ZenithLuminanceUsesSiUnitsAndInterpolates) {
 }
 
 TEST(Daylight, RuleOfThumbAltitudesOfSection5) {
-  // §5.1: IES clear E_dh/E_kh = 3 at 24.9°, 4 at 34.5°, 5 at 47.3° (quoted to 0.1°).
+  // docs/formulas.md §4: IES clear E_dh/E_kh = 3 at 24.9°, 4 at 34.5°, 5 at 47.3° (quoted to 0.1°).
   auto altitude_for = [](double ratio) {
     double lo = 1 * kDeg, hi = 89 * kDeg;  // the ratio rises monotonically here
     for (int i = 0; i < 60; ++i) {
@@ -121,19 +121,20 @@ TEST(Daylight, ExtraterrestrialIlluminanceAndAirMass) {
 }
 
 TEST(Daylight, SunDiskSizeAndLuminance) {
-  // §11: 0.5329° at 1 AU, 0.5241° at aphelion (1.01671 AU), 0.5420° at perihelion (0.98329 AU);
-  // values quoted to 4 decimals of a degree.
+  // docs/formulas.md §8: 0.5329° at 1 AU, 0.5241° at aphelion (1.01671 AU), 0.5420° at perihelion
+  // (0.98329 AU); values quoted to 4 decimals of a degree.
   EXPECT_NEAR(sun_angular_diameter_rad(1.0) / kDeg, 0.5329, 5e-5);
   EXPECT_NEAR(sun_angular_diameter_rad(1.01671) / kDeg, 0.5241, 5e-5);
   EXPECT_NEAR(sun_angular_diameter_rad(0.98329) / kDeg, 0.5420, 5e-5);
   // The almanac series' extremes are those distances (to its 5 decimals), near J = 4 and 186.
   EXPECT_NEAR(earth_sun_distance_au(4), 0.98329, 1e-5);
   EXPECT_NEAR(earth_sun_distance_au(187), 1.01671, 1e-5);
-  // Ω = 6.794e-5 sr at 1 AU (§11, 4 digits).
+  // Ω = 6.794e-5 sr at 1 AU (docs/formulas.md §8, 4 digits).
   const double r = sun_angular_diameter_rad() / 2;
   EXPECT_NEAR(disk_solid_angle_sr(r), 6.794e-5, 5e-9);
   EXPECT_NEAR(disk_solid_angle_sr(0.1), 2 * kPi * (1 - std::cos(0.1)), 1e-15);
-  // 110 klx → 1.62e9 cd/m² (§11, 3 digits); exactly E / (π sin² r) for a uniform disk.
+  // 110 klx → 1.62e9 cd/m² (docs/formulas.md §8, 3 digits); exactly E / (π sin² r) for a uniform
+  // disk.
   EXPECT_NEAR(sun_disk_luminance_nits(110000.0, r), 1.62e9, 0.005e9);
   EXPECT_NEAR(sun_disk_luminance_nits(110000.0, r) * disk_solid_angle_sr(r) / 110000.0, 1.0, 1e-5);
 }

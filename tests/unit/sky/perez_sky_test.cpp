@@ -52,7 +52,7 @@ TEST(SkyPerez, EmbeddedEfficacyCoefficientsAreTheReferenceTable) {
 }
 
 TEST(SkyPerez, CoefficientsFollowTheFormulaAndBinOneExceptions) {
-  // Recomputed here from the TSV (not the embedded table) with the §7 formulas.
+  // Recomputed here from the TSV (not the embedded table) with the formulas of docs/formulas.md §5.
   const testing::ReferenceTable t = testing::read_reference("perez_allweather_coeffs.tsv");
   auto x = [&](int bin, char param, int j) {
     for (std::size_t r = 0; r < t.rows.size(); ++r) {

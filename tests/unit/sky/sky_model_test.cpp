@@ -87,7 +87,7 @@ TEST(SkyModel, UniformAndOvercastIntegralsAreExact) {
     EXPECT_NEAR(uniform.horizontal_factor_sr(), kPi, 1e-12);
     EXPECT_NEAR(uniform.luminance_integral_sr(), 2 * kPi, 1e-12);
     const SkyModel overcast(SkySpec::simple(SkyKind::kCieOvercast), from_alt_az_deg(alt, 10));
-    EXPECT_NEAR(overcast.horizontal_factor_sr(), 7 * kPi / 9, 1e-12);  // §2.3
+    EXPECT_NEAR(overcast.horizontal_factor_sr(), 7 * kPi / 9, 1e-12);  // docs/formulas.md §2
     EXPECT_NEAR(overcast.luminance_integral_sr(), 4 * kPi / 3, 1e-12);  // 2π(1 + 1)/3
   }
 }

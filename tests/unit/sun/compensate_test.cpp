@@ -89,7 +89,8 @@ TEST(Compensate, ModelRatiosReproduceTheReferenceTable) {
       EXPECT_NEAR(target_sun_sky_ratio(j172, alpha) / t.number(r, "IES_ratio_J172"), 1.0, 1e-3) << alpha << "°";
     }
   }
-  // §5.1: the clear-sky ratio is 4 at 34.5° (secant m; Kasten–Young adds < 0.1 % there).
+  // docs/formulas.md §4: the clear-sky ratio is 4 at 34.5° (secant m; Kasten–Young adds < 0.1 %
+  // there).
   EXPECT_NEAR(target_sun_sky_ratio(ies, 34.5), 4.0, 0.01);
   RatioChoice four;
   four.fixed = 4.0;
@@ -125,7 +126,7 @@ TEST(Compensate, ModelNamesAndRefusedSkies) {
 }
 
 TEST(Compensate, UnderExposedSunRestoredToTheIesTruth) {
-  // The round trip on the document alone: an RP-21 clear-sky sun under-exposed ×1/5 comes
+  // The required round trip on the document alone: an RP-21 clear-sky sun under-exposed ×1/5 comes
   // back to E_dn; the formulas here are written from the reference, not taken from daylight.cpp,
   // so 1e-9 is their double rounding.
   for (double alpha : {10.0, 20.0, 35.0, 50.0, 65.0, 80.0}) {

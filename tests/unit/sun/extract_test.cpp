@@ -29,7 +29,7 @@ constexpr double kK = 179.0;                       // nits per unit of the rende
 constexpr double kSunRadiusRad = 0.2665 * kDeg;    // the render's default sun (0.533° / 2)
 const std::array<double, 3> kW = luminance_weights(Chromaticities{});  // Rec.709, as render_sky
 
-// The bounds.
+// The required bounds.
 constexpr double kIlluminanceTol = 0.005;  // sun illuminance vs E_dn, unclipped suns
 constexpr double kEnergyTol = 0.001;       // original = cut map + lights, on each normal
 constexpr double kReinsertTol = 0.002;     // original = cut map + lights re-rendered as disks
@@ -195,7 +195,7 @@ const CutSource* only_sun(const ExtractResult& r) {
 }
 
 // Why a quarter of 180°/H for lat-long: that is the map's pixel pitch (a row's height; columns
-// are as wide at the equator), the "quarter pixel"; 0.05° wins from 2k up.
+// are as wide at the equator), the required "quarter pixel"; 0.05° wins from 2k up.
 double direction_tol_deg(const Layout& layout) {
   return std::max(0.05, 0.25 * 180.0 / layout.height());
 }
@@ -211,7 +211,7 @@ double local_pixel_deg(const Layout& layout, const Vec3& d) {
 
 // Relative standard deviation of the sun's measured energy under CaptureDefects noise σ
 // (independent per channel and pixel): σ_Y/Y of a pixel is σ·√Σ(w_c v_c)²/Σ w_c v_c, and the
-// pixels add with weights L_i Ω_i, so the sum's is that × √Σ(c_i Ω_i)² / Σ c_i Ω_i — the issue's
+// pixels add with weights L_i Ω_i, so the sum's is that × √Σ(c_i Ω_i)² / Σ c_i Ω_i — the required
 // σ/√N with N the disk's effective pixel count.
 double sun_noise_rel(const Layout& layout, const Vec3& sun, double sigma) {
   const std::array<double, 3> c{1.04, 1.0, 0.9};
@@ -290,10 +290,10 @@ std::string label_of(const SceneSpec& p) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Direction, illuminance and energy over the ranges.
+// Direction, illuminance and energy over the required ranges.
 
 TEST(Extract, SunOverElevationsAndClearSkyTypes) {
-  // The elevations, each with two of the CIE clear types 7–15, every type at least once
+  // The required elevations, each with two of the CIE clear types 7–15, every type at least once
   // (the whole 9 × 6 product costs 20 s), at 1k (0.35° pixels), the sun's azimuth stepped
   // through every sector and off the axis planes. Low suns meet the steepest circumsolar skies
   // (13 at 3°, 14 at 10°); 14 and 15 at 3° are in LowSunUnderSteepCircumsolarSky.
@@ -358,7 +358,7 @@ TEST(Extract, SunAtEveryWidth) {
 TEST(Extract, SunWithSensorNoise) {
   // Multiplicative noise σ per channel and pixel. Why these σ: the sun's energy is a sum over
   // its pixels, so its relative error is ≈ 0.75 σ/√N_eff (sun_noise_rel, from the disk's own
-  // coverage: N_eff ≈ 3 at 1k, 10 at 2k); σ is chosen per width so that the 0.5 % is at
+  // coverage: N_eff ≈ 3 at 1k, 10 at 2k); σ is chosen per width so that the required 0.5 % is at
   // least 4 of those standard deviations (asserted), an honest bound rather than a lucky seed.
   // 1 % noise is at 4k (SunAtEveryWidth), 3 % on the skies without a sun (NoSun...).
   Worst worst;

@@ -12,8 +12,9 @@ std::string format_sig(double v, int digits = 4);
 std::string format_fixed(double v, int decimals);
 // The shortest text that reads back as the same double (std::to_chars).
 std::string format_shortest(double v);
-// v rounded to 6 significant digits, so that JSON stays readable and golden-testable (build
-// notes §2.6); 0 and non-finite values unchanged.
+// v rounded to 6 significant digits, so that JSON stays readable and golden-testable
+// (nlohmann::json's dump() writes the shortest round trip, 15–17 digits for computed values); 0
+// and non-finite values unchanged.
 double round_sig6(double v);
 
 }  // namespace probe

@@ -47,9 +47,11 @@ double ies_sky_horizontal_lux(IesSky sky, double solar_altitude_rad);
 // The RP-21 zenith-luminance ratio table (IES RP-21-1984 eq. (25)) in its own units, foot-lamberts
 // per foot-candle, interpolated linearly in α between its 5° nodes; overcast 1.286 (= 9/7).
 double ies_zenith_ratio_fl_per_fc(IesSky sky, double solar_altitude_rad);
-// Zenith luminance (cd/m²) = E_kh × table / π (the fL/fc → SI conversion, §4.2).
+// Zenith luminance (cd/m²) = E_kh × table / π (the fL/fc → SI conversion, docs/formulas.md
+// §3.2).
 double ies_zenith_luminance_nits(IesSky sky, double solar_altitude_rad);
-// E_dh / E_kh = E_dn sin α / E_kh, the direct-sun : sky horizontal illuminance ratio of §5.
+// E_dh / E_kh = E_dn sin α / E_kh, the direct-sun : sky horizontal illuminance ratio
+// (docs/formulas.md §4).
 double ies_sun_sky_ratio(IesSky sky, double solar_altitude_rad, const DaylightOptions& options = {});
 
 // The relative distribution RP-21 pairs with each condition: CIE 1973 clear, IES partly cloudy,
@@ -78,9 +80,10 @@ IesDaylight ies_daylight(IesSky sky, double solar_altitude_rad, const DaylightOp
 // Radiance gensky +s (CIE 1973 clear sky with sun) as photometric quantities (Radiance
 // src/gen/gensky.c; docs/formulas.md §4): the sun is lowered to 87° when higher, as gensky does;
 // zenith luminance (1.376 T − 1.81) tan α + 0.38 kcd/m²; sun luminance
-// 1.5e9 (1.147 − 0.147 / max(sin α, 0.16)) cd/m² over 6e-5 sr. The sky's horizontal illuminance uses our exact E_h/L_z where gensky uses
-// its normsc() fit (±0.2 %, §12.3). Multiply sun_sky_ratio() by 203/208 for the ratio of the
-// radiometric values gensky writes (SKYEFFICACY / SUNEFFICACY).
+// 1.5e9 (1.147 − 0.147 / max(sin α, 0.16)) cd/m² over 6e-5 sr. The sky's horizontal illuminance
+// uses our exact E_h/L_z where gensky uses its normsc() fit (±0.2 %, docs/formulas.md §9.3).
+// Multiply sun_sky_ratio() by 203/208 for the ratio of the radiometric values gensky writes
+// (SKYEFFICACY / SUNEFFICACY).
 struct GenskyClearDaylight {
   double solar_altitude_rad = 0;     // after the 87° limit
   double zenith_luminance_nits = 0;

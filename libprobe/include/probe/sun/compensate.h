@@ -25,7 +25,7 @@ enum class RatioModel {
 };
 // Why Kasten–Young 1989 for m, not RP-21's 1/sin α: the secant diverges towards the horizon,
 // where it gives 3.6 % less ratio at 10° and 22 % less at 5°; above 20° the two agree within
-// 0.5 % (§5's table).
+// 0.5 % (docs/formulas.md §4's table).
 // probe-sky renders its IES sun with the same air mass.
 
 // "ies-clear", "ies-partly-cloudy", "gensky-clear".
