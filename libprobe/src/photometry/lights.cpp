@@ -92,8 +92,8 @@ Light parse_light(const json& j, const std::string& where, const std::string& pa
   if (!has_dir && !has_angles) throw DataError(path, where + " has neither direction nor azimuth/elevation");
   if (has_dir) {
     const double len = l.direction.length();
-    // Why 2 %: hand-written or rounded files (docs/conventions.md's example has two decimals) are
-    // fine.
+    // Why 2 %: hand-written or rounded files (the example of docs/conventions.md has two
+    // decimals) are fine.
     if (!(std::fabs(len - 1.0) < 0.02)) throw DataError(path, where + ".direction is not a unit vector");
     l.direction /= len;
     double az = 0, el = 0;

@@ -1,8 +1,7 @@
 // Colour spaces through OpenColorIO (docs/conventions.md, Units): which config the suite uses,
 // luminance weights derived from primaries (never a constant table), and in-place conversion of
 // planar images. Colour-space names are those of the OCIO config; ours (data/ocio/config.ocio) has
-// lin_rec709
-// (the default), acescg, aces2065-1, lin_p3d65, lin_rec2020, cie_xyz_d65 and raw.
+// lin_rec709 (the default), acescg, aces2065-1, lin_p3d65, lin_rec2020, cie_xyz_d65 and raw.
 #pragma once
 
 #include "probe/core/image.h"

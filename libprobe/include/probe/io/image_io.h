@@ -96,8 +96,7 @@ class AtomicOutput {
 
 // The outputs of one run, committed all or none (docs/conventions.md): each is created when added,
 // so an unwritable target fails before the work (73); two outputs that are the same file are
-// refused
-// (64); commit() first flushes every temporary to disk, then renames them in the order added,
+// refused (64); commit() first flushes every temporary to disk, then renames them in the order added,
 // the written-through ones (standard output, devices) last. Destroyed uncommitted, it removes
 // every temporary and no target changes. (A rename that fails after another succeeded cannot be
 // undone; each renames within a directory where its temporary was just made.)

@@ -1,8 +1,7 @@
 // Reconstruction of a probe's sun and sky from a sky model (Valiev et al. §4; docs/formulas.md
 // §12): sky samples, calibration through a sky point, and replacing occluded sky by the model (the
-// capture's time of
-// day and orientation from the extracted sun: capture_context.h; the whole reconstruction:
-// sky_reconstruction.h).
+// capture's time of day and orientation from the extracted sun: capture_context.h; the whole
+// reconstruction: reconstruction.h).
 // Invariant: luminances are cd/m² at the probe's nits-per-unit; directions are world
 // (docs/conventions.md).
 #pragma once

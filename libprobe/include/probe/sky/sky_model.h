@@ -80,9 +80,9 @@ class SkyModel {
   bool made_uniform() const { return made_uniform_; }
 
   // L/L_z in the world direction dir (unit length, not checked). 0 for dir.y < 0; on the
-  // horizon (dir.y = 0) the limit, as in tests/data/reference/sky_reference_values.tsv. The
-  // per-pixel path: at most one acos and two exp, 11–23 ns a call (intermediate sky 37 ns; -O2,
-  // Xeon).
+  // horizon (dir.y = 0) the limit, as in tests/data/reference/sky_reference_values.tsv.
+  // The per-pixel path: at most one acos and two exp, 11–23 ns a call (intermediate sky 37 ns;
+  // -O2, Xeon).
   double relative_luminance(const Vec3& dir) const;
   // The same from the cosine of the element's zenith angle and its angle to the sun (radians).
   double relative_luminance(double cos_zenith, double gamma_rad) const;
