@@ -28,3 +28,7 @@ if(MAN_PROGRAM)
     add_test(NAME man.${n}.groff COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/groff_warnings.sh ${page})
   endforeach()
 endif()
+
+# libprobe's layers include only lower layers (docs/architecture.md; scripts/layers.sh prints the
+# graph and names any upward include).
+add_test(NAME packaging.layers COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/layers.sh ${PROJECT_SOURCE_DIR})

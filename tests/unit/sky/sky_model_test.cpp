@@ -155,8 +155,8 @@ TEST(SkyModel, EveryModelIsOneAtTheZenithAndZeroBelowTheHorizon) {
 }
 
 TEST(SkyModel, Type12ReproducesCie1973ClearSky) {
-  // docs/formulas.md §1.3: 0.91 ≈ 1 − 10 e^{−3π/2} = 0.910167. §1.3 says the ratio stays within
-  // 1 ± 1.1e-4, but that is not the bound: with δ = 1.67e-4 the ratio is
+  // docs/formulas.md §1.3: 0.91 ≈ 1 − 10 e^{−3π/2} = 0.910167. The bound on the ratio (not the
+  // 1 ± 1.1e-4 sometimes quoted): with δ = 1.67e-4 the ratio is
   // (1 + δ/f(γ)) / (1 + δ/f(Z_s)), f the 1973 indicatrix (0.977 … 11.36), so |ratio − 1| ≤
   // δ (1/0.977 − 1/11.36) = 1.57e-4 (reached for a high sun and γ ≈ 100°).
   for (double alt : {5.0, 40.0, 80.0}) {
