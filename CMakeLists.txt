@@ -52,6 +52,17 @@ if(PROBE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# Warnings, once for every target (library, plugin, tools, tests, benchmarks, fuzz harnesses).
+# Third-party headers come from imported targets and /usr/include, which the compiler treats as
+# system headers, so -Wpedantic reports only our own code. PROBE_WERROR (scripts/test.sh, hence
+# CI) makes any warning fail the build; the package build leaves it off, so a newer compiler's
+# new warning cannot break a Debian rebuild.
+option(PROBE_WERROR "Treat compiler warnings as errors" OFF)
+add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Wall;-Wextra;-Wpedantic>")
+if(PROBE_WERROR)
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Werror>")
+endif()
+
 # Where installed tools find their data and the OpenImageIO plugin.
 set(PROBE_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/probe-tools")
 set(PROBE_PLUGINDIR "${CMAKE_INSTALL_FULL_LIBDIR}/probe-tools")

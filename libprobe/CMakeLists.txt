@@ -20,7 +20,6 @@ target_compile_definitions(probe PRIVATE
   # An executable inside this tree uses the tree copies above; any other the installed ones
   # (src/core/data_paths.h).
   PROBE_BUILD_ROOT="${CMAKE_BINARY_DIR}")
-target_compile_options(probe PRIVATE -Wall -Wextra)
 
 # The OpenImageIO + OpenColorIO plugin: loaded with dlopen only when a tool needs a format
 # other than EXR / RGBE / PFM, or writes a preview, because linking OIIO costs ~0.37 s at every

@@ -5,7 +5,8 @@
 # A crash, leak, sanitizer report or timeout stops with its input saved in
 # build-fuzz/findings/<harness>/ and this script fails. Usage: scripts/fuzz.sh [SECONDS]
 # Environment: PROBE_FUZZ_BUILD_DIR (build-fuzz), PROBE_FUZZ_ONLY (a harness name, e.g. rgbe),
-# PROBE_FUZZ_SEED (libFuzzer's -seed; unset: a new one each run).
+# PROBE_FUZZ_SEED (libFuzzer's -seed; unset: a new one each run), PROBE_WERROR (ON: compiler
+# warnings are errors; scripts/test.sh sets it).
 set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -16,6 +17,9 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   # -O1 -g1 as the sanitizer build (scripts/test.sh).
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DPROBE_FUZZ=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
+fi
+if [ -n "${PROBE_WERROR:-}" ]; then
+  cmake -S . -B "$build" -DPROBE_WERROR="$PROBE_WERROR" >/dev/null
 fi
 cmake --build "$build" -j "$(nproc)" --target fuzz_harnesses
 # Why: the corpus tests first, so a past finding that came back is reported as such.

@@ -20,7 +20,6 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
 file(GLOB PROBE_OIIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(probe_oiio MODULE ${PROBE_OIIO_SOURCES})
 target_link_libraries(probe_oiio PRIVATE probe OpenImageIO::OpenImageIO)
-target_compile_options(probe_oiio PRIVATE -Wall -Wextra)
 set_target_properties(probe_oiio PROPERTIES
   OUTPUT_NAME probe-oiio
   # The loader looks here in a build tree (PROBE_BUILD_PLUGINDIR in libprobe/CMakeLists.txt).

@@ -391,7 +391,9 @@ TEST(LayoutPixel, DiscsMatchBruteForceIncludingTheRim) {
         expect_matches_brute_force(l, i, j);
         (on_rim ? rim : interior)++;
       }
-      if (n > 1) EXPECT_GE(rim, 8);
+      if (n > 1) {
+        EXPECT_GE(rim, 8);
+      }
     }
     expect_matches_brute_force(Layout(k, 1, 1), 0, 0);
     // Centre pixels of odd sizes straddle the horizon and contain the pole of the map.

@@ -191,8 +191,11 @@ TEST(Reconstruct, ReplaceSkyFillsOccludersOrEverythingFromTheModel) {
     for (int i = 0; i < 512; i += 7) {
       const double y = kRec709[0] * masked.at(0, i, j) + kRec709[1] * masked.at(1, i, j) + kRec709[2] * masked.at(2, i, j);
       const double yc = kRec709[0] * clean.at(0, i, j) + kRec709[1] * clean.at(1, i, j) + kRec709[2] * clean.at(2, i, j);
-      if (img.at(1, i, j) != clean.at(1, i, j)) EXPECT_NEAR(y / yc, 1.0, 2e-3) << i << "," << j;
-      else EXPECT_EQ(masked.at(1, i, j), img.at(1, i, j));
+      if (img.at(1, i, j) != clean.at(1, i, j)) {
+        EXPECT_NEAR(y / yc, 1.0, 2e-3) << i << "," << j;
+      } else {
+        EXPECT_EQ(masked.at(1, i, j), img.at(1, i, j));
+      }
     }
   Image all = img;
   replace_sky(&all, layout, kRec709, 179.0, model, 3000.0, grey, ReplaceSky::kAll, nullptr, 0.5, &n);

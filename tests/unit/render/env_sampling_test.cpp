@@ -93,7 +93,9 @@ TEST_P(EnvSamplingLayouts, DensityPerSteradianIsExact) {
     EnvSample e;
     if (!s.sample(u(rng), u(rng), u(rng), u(rng), &e)) { ++failed; continue; }
     // The density sample() reports is the one pdf() gives for its direction.
-    if (k < 2000) EXPECT_NEAR(s.pdf(e.direction), e.pdf, 1e-6 * e.pdf) << k;
+    if (k < 2000) {
+      EXPECT_NEAR(s.pdf(e.direction), e.pdf, 1e-6 * e.pdf) << k;
+    }
     const double inv = 1 / e.pdf;
     sum_inv += inv;
     sum_inv2 += inv * inv;
@@ -179,7 +181,9 @@ TEST_P(EnvSamplingLayouts, SplitPartsAreExactAndAddUp) {
       const double u1 = u(rng), u2 = u(rng), u3 = u(rng), u4 = u(rng);
       if (!(part == 0 ? s.sample(u1, u2, u3, u4, &e) : s.sample_bright(u1, u2, u3, u4, &e))) continue;
       ASSERT_EQ(lum(img, e.x, e.y) > t ? 1 : 0, part);
-      if (k < 1000) EXPECT_NEAR(s.pdf(e.direction), e.pdf, 1e-6 * e.pdf) << k;
+      if (k < 1000) {
+        EXPECT_NEAR(s.pdf(e.direction), e.pdf, 1e-6 * e.pdf) << k;
+      }
       inv += 1 / e.pdf;
       inv2 += 1 / (e.pdf * e.pdf);
       double x, y;

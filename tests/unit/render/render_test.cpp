@@ -110,7 +110,9 @@ TEST(Render, FurnaceLambertianSphereIsAlbedoTimesRadiance) {
       EXPECT_LT(sd, 0.05);  // 256 spp: a few % per pixel
       for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x)
-          if (pixel_on_sphere(s, x, y)) EXPECT_NEAR(img.at(1, x, y), 1.0, 6 * sd + 1e-6) << x << "," << y;
+          if (pixel_on_sphere(s, x, y)) {
+            EXPECT_NEAR(img.at(1, x, y), 1.0, 6 * sd + 1e-6) << x << "," << y;
+          }
       // Background: the map itself.
       EXPECT_FLOAT_EQ(img.at(0, 0, 0), 2.0f);
     }
@@ -185,9 +187,13 @@ TEST_P(DeltaSunShadow, IsSharp) {
         }
       if (!all_ground) continue;
       const double v = img.at(1, x, y);
-      if (dark_n == 0) EXPECT_NEAR(v, lit, 1e-5) << x << "," << y;       // fully lit: exact
-      else if (lit_n == 0) EXPECT_EQ(v, 0.0) << x << "," << y;           // fully in shadow
-      else ++mixed_total;
+      if (dark_n == 0) {
+        EXPECT_NEAR(v, lit, 1e-5) << x << "," << y;  // fully lit: exact
+      } else if (lit_n == 0) {
+        EXPECT_EQ(v, 0.0) << x << "," << y;  // fully in shadow
+      } else {
+        ++mixed_total;
+      }
       if (v > 0.05 * lit && v < 0.95 * lit) {
         // Penumbra pixels exist only where the geometric edge crosses the pixel (within the 5×5
         // probe grid's reach: the pixel or its neighbour): the edge is at most 1-2 px wide.
@@ -518,8 +524,11 @@ TEST(Render, FurnaceClearDielectricSphereIsInvisible) {
       // facets tilted past the critical angle reflect below the surface (measured here: the
       // image is 0.74 L at α = 0.3); it must never gain energy.
       EXPECT_LE(mean, 2.0 + 5 * se) << "roughness " << rough;
-      if (rough < 0.01) EXPECT_NEAR(mean, 2.0, 5 * se + 1e-3) << "roughness " << rough;
-      else EXPECT_GT(mean, 1.2) << "roughness " << rough;  // and the sphere is not black
+      if (rough < 0.01) {
+        EXPECT_NEAR(mean, 2.0, 5 * se + 1e-3) << "roughness " << rough;
+      } else {
+        EXPECT_GT(mean, 1.2) << "roughness " << rough;  // and the sphere is not black
+      }
     }
 }
 

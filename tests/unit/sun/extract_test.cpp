@@ -651,7 +651,9 @@ TEST(Extract, MaxLightsAndMinIlluminanceLeaveTheRestInTheMap) {
     EXPECT_EQ(r.regions_found, 3) << label;
     ASSERT_EQ(r.sources.size(), c.expect) << label;
     for (const auto& src : r.sources) EXPECT_GE(src.light.illuminance_lux, c.min_lux) << label;
-    if (!r.sources.empty()) EXPECT_EQ(r.sources[0].light.kind, "sun") << label;
+    if (!r.sources.empty()) {
+      EXPECT_EQ(r.sources[0].light.kind, "sun") << label;
+    }
     // What was not kept is still in the map: the balance holds with the kept lights alone.
     expect_balance(original, t.s, r, label);
   }
@@ -666,7 +668,9 @@ TEST(Extract, AbsoluteThresholdsOverrideTheFactors) {
     const ExtractResult r = extract(&t.s, o);
     EXPECT_TRUE(r.sources.empty());
     for (const auto& g : r.segments)
-      if (g.searched && g.solid_angle_sr > 0) EXPECT_EQ(g.peak_threshold_nits, 1e12);
+      if (g.searched && g.solid_angle_sr > 0) {
+        EXPECT_EQ(g.peak_threshold_nits, 1e12);
+      }
   }
   {
     // Between the lamps' peaks and the sun's: only the sun. The disk is 1.2·10⁹ cd/m² where it
@@ -694,7 +698,9 @@ TEST(Extract, AbsoluteThresholdsOverrideTheFactors) {
     EXPECT_LT(rb.sources[0].light.pixels, ra.sources[0].light.pixels);
     EXPECT_LT(rb.sources[0].light.illuminance_lux, ra.sources[0].light.illuminance_lux);
     for (const auto& g : rb.segments)
-      if (g.searched && g.solid_angle_sr > 0) EXPECT_EQ(g.min_nits, 3e8);
+      if (g.searched && g.solid_angle_sr > 0) {
+        EXPECT_EQ(g.min_nits, 3e8);
+      }
     expect_balance(original, b, rb, "min_nits");
   }
 }
@@ -725,7 +731,9 @@ TEST(Extract, RadiusOverrideSplitsALargeSource) {
       // Why 1 %: the pieces' illuminances add as vectors, not as magnitudes, over a 1° disk.
       EXPECT_NEAR(sum / 20000.0, 1.0, 0.01);
       for (const auto& g : r.segments)
-        if (g.searched && g.solid_angle_sr > 0) EXPECT_EQ(g.radius_deg, 0.75);
+        if (g.searched && g.solid_angle_sr > 0) {
+          EXPECT_EQ(g.radius_deg, 0.75);
+        }
     }
     expect_balance(original, s, r, fixed ? "fixed radius" : "default radius");
   }
