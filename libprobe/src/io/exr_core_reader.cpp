@@ -109,7 +109,9 @@ void half_row_to_float(const std::uint8_t* src, float* dst, int width) {
 
 // One decoding thread's state, kept across read_rows calls so buffers are allocated once.
 struct ExrCoreReader::Worker {
-  exr_decode_pipeline_t pipe = EXR_DECODE_PIPELINE_INITIALIZER;
+  // Why {} and not EXR_DECODE_PIPELINE_INITIALIZER: the same zero-initialisation, but the macro's
+  // { 0 } draws clang's -Wmissing-field-initializers.
+  exr_decode_pipeline_t pipe{};
   bool pipe_ready = false;
   exr_const_context_t ctx = nullptr;
   libdeflate_decompressor* inflater = nullptr;

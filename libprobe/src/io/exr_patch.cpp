@@ -184,7 +184,8 @@ bool write_exr_patched(const std::string& path, const std::string& source, const
       continue;
     }
     // A changed chunk: decode every channel in its own type, patch R, G, B, encode.
-    exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
+    // {}: EXR_DECODE_PIPELINE_INITIALIZER's zero-initialisation without its { 0 } (clang warns).
+    exr_decode_pipeline_t dec{};
     if (exr_decoding_initialize(in.ctx, 0, &ci, &dec) != EXR_ERR_SUCCESS)
       return give_up("cannot decode chunk " + std::to_string(k));
     std::vector<ChannelBuffer> buffers(dec.channel_count);
@@ -208,7 +209,7 @@ bool write_exr_patched(const std::string& path, const std::string& source, const
     if (!patch_rgb(img, y - dw.min.y, ci.height, buffers))
       return give_up("a new value exceeds the half range of the input's channels");
     exr_chunk_info_t wci;
-    exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
+    exr_encode_pipeline_t enc{};  // zero-initialised, as EXR_ENCODE_PIPELINE_INITIALIZER
     if (exr_write_scanline_chunk_info(out.ctx, part, y, &wci) != EXR_ERR_SUCCESS ||
         exr_encoding_initialize(out.ctx, part, &wci, &enc) != EXR_ERR_SUCCESS)
       return fail("chunk encoder");
