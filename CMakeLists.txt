@@ -82,6 +82,8 @@ endif()
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/probe-tools)
 # The batch Makefile (README, "Batch correction"): make -f /usr/share/doc/probe-tools/examples/batch/Makefile
 install(FILES examples/batch/Makefile DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples/batch)
+# The conventions and formulas the tools follow, for users of the package (docs/).
+install(FILES docs/conventions.md docs/formulas.md docs/architecture.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 include(CTest)
 if(BUILD_TESTING)
