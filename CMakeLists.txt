@@ -61,6 +61,12 @@ option(PROBE_WERROR "Treat compiler warnings as errors" OFF)
 add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Wall;-Wextra;-Wpedantic>")
 if(PROBE_WERROR)
   add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Werror>")
+  # Why: GCC's manual (-fsanitize, GCC 13 wording) warns that sanitizers raise false
+  # -Wmaybe-uninitialized reports and advises against -Werror with them; GCC 12 with ASan at -O1
+  # reports libstdc++'s own <regex> (probe-sunpos). The warning stays, but is not fatal there.
+  if(PROBE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Wno-error=maybe-uninitialized>")
+  endif()
 endif()
 
 # Where installed tools find their data and the OpenImageIO plugin.
