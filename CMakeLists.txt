@@ -18,14 +18,16 @@ find_package(OpenEXR 3.1 CONFIG REQUIRED)
 find_package(Imath CONFIG REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
-# OpenColorIO installs its CMake config where find_package cannot see it (build-notes §2.2).
+# OpenColorIO installs its CMake config where find_package cannot see it: Debian 12 puts
+# OpenColorIOConfig.cmake directly in /usr/share/cmake/, which CONFIG mode does not search.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-# GeographicLib ships no CMake config package on Debian 12 (build-notes §2.3).
+# GeographicLib ships no CMake config package on Debian 12, only a find module and a .pc file.
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 # date/tz with the system time-zone database (USE_OS_TZDB: /usr/share/zoneinfo, package tzdata).
 find_package(date CONFIG REQUIRED)
-# Ceres 2.1 (sky fits in probe-reconstruct): a static imported target with glog (build-notes §2.4).
+# Ceres 2.1 (sky fits in probe-reconstruct): a static imported target (libceres.a) with glog
+# on Debian 12, so the tools embed it.
 find_package(Ceres REQUIRED)
 find_program(POD2MAN pod2man REQUIRED)
 find_program(PODCHECKER podchecker)
@@ -50,6 +52,23 @@ if(PROBE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# Warnings, once for every target (library, plugin, tools, tests, benchmarks, fuzz harnesses).
+# Third-party headers come from imported targets and /usr/include, which the compiler treats as
+# system headers, so -Wpedantic reports only our own code. PROBE_WERROR (scripts/test.sh, hence
+# CI) makes any warning fail the build; the package build leaves it off, so a newer compiler's
+# new warning cannot break a Debian rebuild.
+option(PROBE_WERROR "Treat compiler warnings as errors" OFF)
+add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Wall;-Wextra;-Wpedantic>")
+if(PROBE_WERROR)
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Werror>")
+  # Why: GCC's manual (-fsanitize, GCC 13 wording) warns that sanitizers raise false
+  # -Wmaybe-uninitialized reports and advises against -Werror with them; GCC 12 with ASan at -O1
+  # reports libstdc++'s own <regex> (probe-sunpos). The warning stays, but is not fatal there.
+  if(PROBE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Wno-error=maybe-uninitialized>")
+  endif()
+endif()
+
 # Where installed tools find their data and the OpenImageIO plugin.
 set(PROBE_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/probe-tools")
 set(PROBE_PLUGINDIR "${CMAKE_INSTALL_FULL_LIBDIR}/probe-tools")
@@ -69,6 +88,8 @@ endif()
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/probe-tools)
 # The batch Makefile (README, "Batch correction"): make -f /usr/share/doc/probe-tools/examples/batch/Makefile
 install(FILES examples/batch/Makefile DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples/batch)
+# The conventions and formulas the tools follow, for users of the package (docs/).
+install(FILES docs/conventions.md docs/formulas.md docs/architecture.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 include(CTest)
 if(BUILD_TESTING)

@@ -20,7 +20,7 @@ case $target in
           skip "the Khronos gltf-validator is not installed" ;;
 esac
 probe-sun-extract -q "$sample" -o cut.exr --lights-out lights.json > /dev/null
-# The direction of the sun, and where our lat-long convention (DESIGN §3) puts it in the
+# The direction of the sun, and where our lat-long convention (docs/conventions.md) puts it in the
 # original map: x = W(½ + φ/360), y = H(½ − e/180).
 sun=$(sed -n 's/.*"direction": *\[\([^]]*\)\].*/\1/p' lights.json | head -1 | tr -d ' ')
 [ -n "$sun" ] || { sun=$(tr -d '\n ' < lights.json | sed 's/.*"direction":\[\([^]]*\)\].*/\1/'); }

@@ -1,4 +1,4 @@
-# The real probes in ../shared/probes (foundation issue): every one reads and converts, and the
+# The real probes in PROBE_SHARED_DIR/probes: every one reads and converts, and the
 # OpenEXR sample pairs give the same horizontal illuminance in either layout. They are not
 # vendored, so a build without ../shared beside the checkout (a Debian package build) has no
 # per-probe tests and reports the pair tests as Disabled.
@@ -13,7 +13,7 @@ foreach(p ${SHARED_PROBES})
     STDOUT "^(probe-convert: warning: [^\n]*alpha channel ignored\n)?{\"input\".*\"output_layout\":\"latlong\"[^\n]*\n$")
 endforeach()
 
-# Why 1 %: the issue's bound; the cube and lat-long files are resamplings of one capture.
+# Why 1 %: the required bound; the cube and lat-long files are resamplings of one capture.
 foreach(pair Kerner Stage)
   set(cube ${SHARED}/probes/openexr-images_${pair}EnvCube.exr)
   set(ll ${SHARED}/probes/openexr-images_${pair}EnvLatLong.exr)

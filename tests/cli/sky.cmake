@@ -1,5 +1,5 @@
 # probe-sky: the truth it writes is what probe-range measures, and the sun's energy is exact at
-# any resolution. Why 0.1 %: the issue's bound; the sky is sampled at 2×2 points per pixel.
+# any resolution. Why 0.1 %: the required bound; the sky is sampled at 2×2 points per pixel.
 set(S probe-sky)
 # Numbers are picked out of the JSON with sed (the lights writer puts one key per line); rel.sh
 # compares them. (No ';' in these strings: CMake would split them into lists.)
@@ -27,7 +27,7 @@ foreach(w 256 1024 4096)
     CMD "${S} -q --ground-albedo 0 --sun-elevation 25 --width ${w} --float -o s.exr --truth t.json && ${S} -q --ground-albedo 0 --sun-elevation 25 --width ${w} --float --no-sun -o n.exr && probe-range --json s.exr > a.json && probe-range --json n.exr > b.json"
     CHECK "${REL} $(awk -v a=$(${GET_MEAN} a.json) -v b=$(${GET_MEAN} b.json) 'BEGIN{print (a-b)*4*3.14159265358979}') $(${GET_EDN}) 0.001")
 endforeach()
-# Horizontal illuminance, sky and sun together, at the issue's widths (16k is left to bench/:
+# Horizontal illuminance, sky and sun together, at the required widths (16k is left to bench/:
 # it takes minutes on two cores). Below 1k a sub-pixel sun's cos θ is only known to the pixel.
 foreach(w 1024 4096)
   cli_test(sky.truth-matches-range-${w} RC 0
@@ -56,7 +56,7 @@ cli_test(sky.truth-is-a-lights-document RC 0
   CMD "${S} -q --sun-elevation 30 --sun-azimuth 90 --orientation 90 --width 256 -o s.exr --truth t.json && cat t.json"
   STDOUT "\"format\": \"probe-lights/1\".*\"kind\": \"sun\".*\"azimuth_deg\": 0\\.0,.*\"elevation_deg\": 30\\.0")
 
-# Place and time (issue 5): the sun is where probe-sunpos puts it for the same input, read by the
+# Place and time: the sun is where probe-sunpos puts it for the same input, read by the
 # same rules (gazetteer name and its zone, DMS, --tz, offsets). Why 2e-9°: probe-sunpos prints
 # 9 decimals (half a unit of the last is 5e-10); both run the same SPA, so only a different
 # reading of the place, the time or the air would show, and that is ≥ 1e-4°.

@@ -391,7 +391,9 @@ TEST(LayoutPixel, DiscsMatchBruteForceIncludingTheRim) {
         expect_matches_brute_force(l, i, j);
         (on_rim ? rim : interior)++;
       }
-      if (n > 1) EXPECT_GE(rim, 8);
+      if (n > 1) {
+        EXPECT_GE(rim, 8);
+      }
     }
     expect_matches_brute_force(Layout(k, 1, 1), 0, 0);
     // Centre pixels of odd sizes straddle the horizon and contain the pole of the map.
@@ -775,7 +777,7 @@ TEST(LayoutSky, AnalyticSkiesGiveTheirHorizontalIlluminance) {
     // L = 1 + 2 sin e + sin² e cos φ: the cos φ term integrates to 0, E_h = 2π (½ + ⅔) = 7π/3;
     // the ground of 0.3 gives E_down = 0.3 π.
     const Illuminance b = render(l, patterned);
-    // Why 1e-3: the acceptance. Evaluating L at pixel centres is a midpoint rule, so
+    // Why 1e-3: the required accuracy. Evaluating L at pixel centres is a midpoint rule, so
     // the error is O(pixel²), ~1e-5 here; the horizon (where L jumps) costs most.
     EXPECT_NEAR(static_cast<double>(a.up) / (7 * kPi / 9), 1.0, 1e-3);
     EXPECT_NEAR(static_cast<double>(b.up) / (7 * kPi / 3), 1.0, 1e-3);
@@ -784,7 +786,7 @@ TEST(LayoutSky, AnalyticSkiesGiveTheirHorizontalIlluminance) {
   }
 }
 
-// reference/sky-and-sun.md §12.3 tabulates the overcast error of exact band weights with L at
+// docs/formulas.md §9.3 tabulates the overcast error of exact band weights with L at
 // pixel centres: a regression check that our lat-long bands are exactly those.
 TEST(LayoutSky, LatLongReproducesTheReferenceTable) {
   struct Row {

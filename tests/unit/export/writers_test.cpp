@@ -25,7 +25,7 @@ constexpr int kW = 256, kH = 128;
 // 90 − 180 · 40.5/128 = 33.05°).
 constexpr int kSunI = 157, kSunJ = 40;
 
-// DESIGN §3, restated.
+// docs/conventions.md (Frames), restated.
 Vec3 ours(double az_deg, double el_deg) {
   const double a = az_deg * kPi / 180, e = el_deg * kPi / 180;
   return Vec3(std::sin(a) * std::cos(e), std::sin(e), -std::cos(a) * std::cos(e));

@@ -39,7 +39,7 @@ TEST(Photometry, NitsRulesInDesignOrder) {
 }
 
 TEST(Photometry, UniformSkyGivesPiLTimesKInEveryLayout) {
-  // The foundation issue's acceptance: π·L·K to 1e-9 relative (exact pixel weights).
+  // The required accuracy: π·L·K to 1e-9 relative (exact pixel weights).
   struct Case { LayoutKind kind; int w, h; };
   const Case cases[] = {{LayoutKind::kLatLong, 1000, 500}, {LayoutKind::kLatLong, 1002, 501},
                         {LayoutKind::kMirrorBall, 257, 257}, {LayoutKind::kAngular, 256, 256},

@@ -96,8 +96,9 @@ TEST(Reconstruct, AutomaticCalibrationIgnoresOccluders) {
   EXPECT_THROW(calibrate_auto({}, SkyModel(sky, sun)), DataError);
 }
 
-// Independent numbers: RP-21's own zenith-luminance table (sky-and-sun.md §4.2) against our
-// model scale E_kh / (E_h/L_z) for the 1973 clear sky; §4.2 shows they agree to 0.2 %.
+// Independent numbers: RP-21's own zenith-luminance table (IES RP-21-1984 eq. (25)) against
+// our model scale E_kh / (E_h/L_z) for the 1973 clear sky; they agree to 0.2 % (docs/formulas.md
+// §3.2).
 TEST(Reconstruct, ModelZenithLuminanceMatchesTheRp21Table) {
   for (double el : {10.0, 20.0, 30.0, 45.0, 60.0, 75.0}) {
     const double a = el * kPi / 180.0;
@@ -116,7 +117,7 @@ TEST(Reconstruct, ModelZenithLuminanceMatchesTheRp21Table) {
   EXPECT_EQ(daylight_condition(ies_sky_spec(IesSky::kPartlyCloudy)), IesSky::kPartlyCloudy);
 }
 
-// The time of day from the sun's elevation (issue 8: within 2 minutes): the instants found for
+// The time of day from the sun's elevation (required: within 2 minutes): the instants found for
 // the elevation at known times are those times, the right one chosen by azimuth or by morning.
 TEST(Reconstruct, TimeOfDayFromTheSunsElevation) {
   Site bryansk;
@@ -190,8 +191,11 @@ TEST(Reconstruct, ReplaceSkyFillsOccludersOrEverythingFromTheModel) {
     for (int i = 0; i < 512; i += 7) {
       const double y = kRec709[0] * masked.at(0, i, j) + kRec709[1] * masked.at(1, i, j) + kRec709[2] * masked.at(2, i, j);
       const double yc = kRec709[0] * clean.at(0, i, j) + kRec709[1] * clean.at(1, i, j) + kRec709[2] * clean.at(2, i, j);
-      if (img.at(1, i, j) != clean.at(1, i, j)) EXPECT_NEAR(y / yc, 1.0, 2e-3) << i << "," << j;
-      else EXPECT_EQ(masked.at(1, i, j), img.at(1, i, j));
+      if (img.at(1, i, j) != clean.at(1, i, j)) {
+        EXPECT_NEAR(y / yc, 1.0, 2e-3) << i << "," << j;
+      } else {
+        EXPECT_EQ(masked.at(1, i, j), img.at(1, i, j));
+      }
     }
   Image all = img;
   replace_sky(&all, layout, kRec709, 179.0, model, 3000.0, grey, ReplaceSky::kAll, nullptr, 0.5, &n);

@@ -105,12 +105,14 @@ TEST(Render, FurnaceLambertianSphereIsAlbedoTimesRadiance) {
       ASSERT_GT(sm.n, 500);
       const double sd = sm.se * std::sqrt(sm.n);  // the pixels' spread
       // ρ·L = 1. The pixels are independent estimates: their mean within 5 standard errors and
-      // at most the 0.5 %; each pixel within 6 sd of the pixel spread.
+      // at most the required 0.5 %; each pixel within 6 sd of the pixel spread.
       EXPECT_NEAR(sm.mean, 1.0, std::min(5e-3, 5 * sm.se)) << "sd " << sd;
       EXPECT_LT(sd, 0.05);  // 256 spp: a few % per pixel
       for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x)
-          if (pixel_on_sphere(s, x, y)) EXPECT_NEAR(img.at(1, x, y), 1.0, 6 * sd + 1e-6) << x << "," << y;
+          if (pixel_on_sphere(s, x, y)) {
+            EXPECT_NEAR(img.at(1, x, y), 1.0, 6 * sd + 1e-6) << x << "," << y;
+          }
       // Background: the map itself.
       EXPECT_FLOAT_EQ(img.at(0, 0, 0), 2.0f);
     }
@@ -147,7 +149,7 @@ TEST(Render, DirectionalLightFollowsTheCosineLaw) {
   EXPECT_GT(checked, 1000);
 }
 
-// At 128² and at the 512² (edge width ≤ 2 px): every pixel between lit and dark has the
+// At 128² and at the required 512² (edge width ≤ 2 px): every pixel between lit and dark has the
 // geometric shadow edge in it or in a neighbour.
 class DeltaSunShadow : public ::testing::TestWithParam<int> {};
 
@@ -185,9 +187,13 @@ TEST_P(DeltaSunShadow, IsSharp) {
         }
       if (!all_ground) continue;
       const double v = img.at(1, x, y);
-      if (dark_n == 0) EXPECT_NEAR(v, lit, 1e-5) << x << "," << y;       // fully lit: exact
-      else if (lit_n == 0) EXPECT_EQ(v, 0.0) << x << "," << y;           // fully in shadow
-      else ++mixed_total;
+      if (dark_n == 0) {
+        EXPECT_NEAR(v, lit, 1e-5) << x << "," << y;  // fully lit: exact
+      } else if (lit_n == 0) {
+        EXPECT_EQ(v, 0.0) << x << "," << y;  // fully in shadow
+      } else {
+        ++mixed_total;
+      }
       if (v > 0.05 * lit && v < 0.95 * lit) {
         // Penumbra pixels exist only where the geometric edge crosses the pixel (within the 5×5
         // probe grid's reach: the pixel or its neighbour): the edge is at most 1-2 px wide.
@@ -268,7 +274,7 @@ TEST(Render, IrradianceMatchesPhotometryAndLights) {
       for (const Vec3& p : {Vec3(0, 2, 0), Vec3(-100 * 0.3, 0, 100 * 0.2)}) {
         const auto e = scene.irradiance(p, Vec3(0, 1, 0), mode == SamplingMode::kMis ? 200000 : 500000, 5);
         const double got = kW[0] * e[0] + kW[1] * e[1] + kW[2] * e[2];
-        // MIS: 1 %, the issue's --validate tolerance (its noise here is ~0.2 %). BSDF only: 4
+        // MIS: 1 %, the required --validate tolerance (its noise here is ~0.2 %). BSDF only: 4
         // standard errors of the hot pixel's share (about 4 % at 5e5 samples) plus 0.3 % for the rest.
         const double n = mode == SamplingMode::kMis ? 0 : 5e5;
         const double tol = mode == SamplingMode::kMis ? 0.01 : 4 * (hot_e / want) / std::sqrt(n * q) + 3e-3;
@@ -346,7 +352,7 @@ TEST(Render, MicrofacetEstimatorsAgree) {
 
 // A disk sun's penumbra on the ground: the rendered direct light against the visible fraction
 // of the disk, computed here by a 100 × 100 midpoint rule over the cap and ray-sphere tests. A
-// wide 1.5° disk at 96², and the real sun (0.27°) at the 512², whose penumbra is a few
+// wide 1.5° disk at 96², and the real sun (0.27°) at the required 512², whose penumbra is a few
 // pixels wide: its width is checked through the pixels' visible fractions and through the
 // sum over the penumbra, which the per-pixel noise cannot hide.
 struct PenumbraCase {
@@ -518,12 +524,15 @@ TEST(Render, FurnaceClearDielectricSphereIsInvisible) {
       // facets tilted past the critical angle reflect below the surface (measured here: the
       // image is 0.74 L at α = 0.3); it must never gain energy.
       EXPECT_LE(mean, 2.0 + 5 * se) << "roughness " << rough;
-      if (rough < 0.01) EXPECT_NEAR(mean, 2.0, 5 * se + 1e-3) << "roughness " << rough;
-      else EXPECT_GT(mean, 1.2) << "roughness " << rough;  // and the sphere is not black
+      if (rough < 0.01) {
+        EXPECT_NEAR(mean, 2.0, 5 * se + 1e-3) << "roughness " << rough;
+      } else {
+        EXPECT_GT(mean, 1.2) << "roughness " << rough;  // and the sphere is not black
+      }
     }
 }
 
-// The noise claim with good map sampling: a sun left in the map renders about as
+// The noise claim with good map sampling: a sun left in the map renders about as
 // cleanly as the same sun extracted as a delta light. A 0.5° sun (5·10⁴ × the sky) in a 512²
 // map; the same map with the sun's pixels set to the sky and the sun a light of the irradiance
 // they held. RMSE at 32 spp against each one's 512-spp reference: with light splitting the

@@ -12,7 +12,7 @@
 namespace probe {
 namespace {
 
-// IES RP-21 clear sky written out from reference/sky-and-sun.md §4.1, independently of
+// IES RP-21 clear sky written out from IES RP-21-1984 eqs. (15), (19), (22), independently of
 // daylight.cpp: E_dn = 127.5 klx · exp(−0.21 m) with the Kasten–Young air mass, and
 // E_kh = 0.8 + 15.5 √sin α klx.
 double rp21_clear_direct_normal_lux(double alpha_deg) {
@@ -77,7 +77,7 @@ TEST(Compensate, ModelRatiosReproduceTheReferenceTable) {
                 testing::half_last_digit(t.text(r, "IES_ratio_KY")) + 1e-12)
         << alpha << "°";
     // gensky_ratio is radiometric (× 203/208 from lux) with gensky's normsc() sky fit, ±0.21 %
-    // from the exact integral (sky-and-sun.md §12.3), hence 0.25 %.
+    // from the exact integral (docs/formulas.md §9.3), hence 0.25 %.
     EXPECT_NEAR(target_sun_sky_ratio(gensky, alpha) * 203.0 / 208.0 / t.number(r, "gensky_ratio"), 1.0, 2.5e-3)
         << alpha << "°";
     if (alpha >= 45.0) {
@@ -87,7 +87,8 @@ TEST(Compensate, ModelRatiosReproduceTheReferenceTable) {
       EXPECT_NEAR(target_sun_sky_ratio(j172, alpha) / t.number(r, "IES_ratio_J172"), 1.0, 1e-3) << alpha << "°";
     }
   }
-  // §5.1: the clear-sky ratio is 4 at 34.5° (secant m; Kasten–Young adds < 0.1 % there).
+  // docs/formulas.md §4: the clear-sky ratio is 4 at 34.5° (secant m; Kasten–Young adds < 0.1 %
+  // there).
   EXPECT_NEAR(target_sun_sky_ratio(ies, 34.5), 4.0, 0.01);
   RatioChoice four;
   four.fixed = 4.0;
@@ -123,7 +124,7 @@ TEST(Compensate, ModelNamesAndRefusedSkies) {
 }
 
 TEST(Compensate, UnderExposedSunRestoredToTheIesTruth) {
-  // The round trip on the document alone: an RP-21 clear-sky sun under-exposed ×1/5 comes
+  // The required round trip on the document alone: an RP-21 clear-sky sun under-exposed ×1/5 comes
   // back to E_dn; the formulas here are written from the reference, not taken from daylight.cpp,
   // so 1e-9 is their double rounding.
   for (double alpha : {10.0, 20.0, 35.0, 50.0, 65.0, 80.0}) {

@@ -1,4 +1,4 @@
-// Acceptance tests of bright-source extraction (issue 6): round trips through probe-sky's
+// Acceptance tests of bright-source extraction (Valiev et al. §2): round trips through probe-sky's
 // renderer, whose sun disk carries exactly E_dn (sky_render.h), so every number here is checked
 // against the truth the scene was built with, never against the extractor's own output.
 #include "probe/sun/extract.h"
@@ -28,7 +28,7 @@ constexpr double kK = 179.0;                       // nits per unit of the rende
 constexpr double kSunRadiusRad = 0.2665 * kDeg;    // the render's default sun (0.533° / 2)
 const std::array<double, 3> kW = luminance_weights(Chromaticities{});  // Rec.709, as render_sky
 
-// The issue's bounds.
+// The required bounds.
 constexpr double kIlluminanceTol = 0.005;  // sun illuminance vs E_dn, unclipped suns
 constexpr double kEnergyTol = 0.001;       // original = cut map + lights, on each normal
 constexpr double kReinsertTol = 0.002;     // original = cut map + lights re-rendered as disks
@@ -130,8 +130,8 @@ double source_extent_rad(const CutSource& c, const Layout& layout) {
 
 // The balance original = cut map + lights on the six normals. Why some normals are set apart: a
 // directional light gives E·max(0, n·d) at its centroid, so it matches its pixels only on normals
-// that see the whole source (DESIGN §7: "to within the source's angular size"); a source that
-// straddles a normal's horizon (|n·d| < sin extent) can only be bounded there, by what the
+// that see the whole source (docs/formulas.md §10: "to within the source's angular size"); a source
+// that straddles a normal's horizon (|n·d| < sin extent) can only be bounded there, by what the
 // source carries across that horizon, E·sin(extent). ±Y are never straddled: sources stay
 // above the horizon.
 struct Balance {
@@ -194,7 +194,7 @@ const CutSource* only_sun(const ExtractResult& r) {
 }
 
 // Why a quarter of 180°/H for lat-long: that is the map's pixel pitch (a row's height; columns
-// are as wide at the equator), the issue's "quarter pixel"; 0.05° wins from 2k up.
+// are as wide at the equator), the required "quarter pixel"; 0.05° wins from 2k up.
 double direction_tol_deg(const Layout& layout) {
   return std::max(0.05, 0.25 * 180.0 / layout.height());
 }
@@ -210,7 +210,7 @@ double local_pixel_deg(const Layout& layout, const Vec3& d) {
 
 // Relative standard deviation of the sun's measured energy under CaptureDefects noise σ
 // (independent per channel and pixel): σ_Y/Y of a pixel is σ·√Σ(w_c v_c)²/Σ w_c v_c, and the
-// pixels add with weights L_i Ω_i, so the sum's is that × √Σ(c_i Ω_i)² / Σ c_i Ω_i — the issue's
+// pixels add with weights L_i Ω_i, so the sum's is that × √Σ(c_i Ω_i)² / Σ c_i Ω_i — the required
 // σ/√N with N the disk's effective pixel count.
 double sun_noise_rel(const Layout& layout, const Vec3& sun, double sigma) {
   const std::array<double, 3> c{1.04, 1.0, 0.9};
@@ -289,10 +289,10 @@ std::string label_of(const SceneSpec& p) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Direction, illuminance and energy over the issue's ranges.
+// Direction, illuminance and energy over the required ranges.
 
 TEST(Extract, SunOverElevationsAndClearSkyTypes) {
-  // The issue's elevations, each with two of the CIE clear types 7–15, every type at least once
+  // The required elevations, each with two of the CIE clear types 7–15, every type at least once
   // (the whole 9 × 6 product costs 20 s), at 1k (0.35° pixels), the sun's azimuth stepped
   // through every sector and off the axis planes. Low suns meet the steepest circumsolar skies
   // (13 at 3°, 14 at 10°); 14 and 15 at 3° are in LowSunUnderSteepCircumsolarSky.
@@ -357,7 +357,7 @@ TEST(Extract, SunAtEveryWidth) {
 TEST(Extract, SunWithSensorNoise) {
   // Multiplicative noise σ per channel and pixel. Why these σ: the sun's energy is a sum over
   // its pixels, so its relative error is ≈ 0.75 σ/√N_eff (sun_noise_rel, from the disk's own
-  // coverage: N_eff ≈ 3 at 1k, 10 at 2k); σ is chosen per width so that the issue's 0.5 % is at
+  // coverage: N_eff ≈ 3 at 1k, 10 at 2k); σ is chosen per width so that the required 0.5 % is at
   // least 4 of those standard deviations (asserted), an honest bound rather than a lucky seed.
   // 1 % noise is at 4k (SunAtEveryWidth), 3 % on the skies without a sun (NoSun...).
   Worst worst;
@@ -650,7 +650,9 @@ TEST(Extract, MaxLightsAndMinIlluminanceLeaveTheRestInTheMap) {
     EXPECT_EQ(r.regions_found, 3) << label;
     ASSERT_EQ(r.sources.size(), c.expect) << label;
     for (const auto& src : r.sources) EXPECT_GE(src.light.illuminance_lux, c.min_lux) << label;
-    if (!r.sources.empty()) EXPECT_EQ(r.sources[0].light.kind, "sun") << label;
+    if (!r.sources.empty()) {
+      EXPECT_EQ(r.sources[0].light.kind, "sun") << label;
+    }
     // What was not kept is still in the map: the balance holds with the kept lights alone.
     expect_balance(original, t.s, r, label);
   }
@@ -665,7 +667,9 @@ TEST(Extract, AbsoluteThresholdsOverrideTheFactors) {
     const ExtractResult r = extract(&t.s, o);
     EXPECT_TRUE(r.sources.empty());
     for (const auto& g : r.segments)
-      if (g.searched && g.solid_angle_sr > 0) EXPECT_EQ(g.peak_threshold_nits, 1e12);
+      if (g.searched && g.solid_angle_sr > 0) {
+        EXPECT_EQ(g.peak_threshold_nits, 1e12);
+      }
   }
   {
     // Between the lamps' peaks and the sun's: only the sun. The disk is 1.2·10⁹ cd/m² where it
@@ -693,7 +697,9 @@ TEST(Extract, AbsoluteThresholdsOverrideTheFactors) {
     EXPECT_LT(rb.sources[0].light.pixels, ra.sources[0].light.pixels);
     EXPECT_LT(rb.sources[0].light.illuminance_lux, ra.sources[0].light.illuminance_lux);
     for (const auto& g : rb.segments)
-      if (g.searched && g.solid_angle_sr > 0) EXPECT_EQ(g.min_nits, 3e8);
+      if (g.searched && g.solid_angle_sr > 0) {
+        EXPECT_EQ(g.min_nits, 3e8);
+      }
     expect_balance(original, b, rb, "min_nits");
   }
 }
@@ -724,7 +730,9 @@ TEST(Extract, RadiusOverrideSplitsALargeSource) {
       // Why 1 %: the pieces' illuminances add as vectors, not as magnitudes, over a 1° disk.
       EXPECT_NEAR(sum / 20000.0, 1.0, 0.01);
       for (const auto& g : r.segments)
-        if (g.searched && g.solid_angle_sr > 0) EXPECT_EQ(g.radius_deg, 0.75);
+        if (g.searched && g.solid_angle_sr > 0) {
+          EXPECT_EQ(g.radius_deg, 0.75);
+        }
     }
     expect_balance(original, s, r, fixed ? "fixed radius" : "default radius");
   }

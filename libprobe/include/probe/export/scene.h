@@ -1,4 +1,4 @@
-// What a renderer needs of a corrected probe, in our world frame (DESIGN §3): its map (named as
+// What a renderer needs of a corrected probe, in our world frame (docs/conventions.md): its map (named as
 // the scene file should name it), layout, photometric scale and orientation, and its live lights.
 // Invariant: no baked light is in `lights` (a baked disc is in the map already).
 #pragma once

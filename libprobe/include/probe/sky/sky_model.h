@@ -8,7 +8,7 @@
 
 namespace probe {
 
-// World direction (DESIGN §3: +Y up, map azimuth clockwise from −Z seen from above) of
+// World direction (docs/conventions.md: +Y up, map azimuth clockwise from −Z seen from above) of
 // elevation and map azimuth in radians: (sin φ cos e, sin e, −cos φ cos e).
 Vec3 sky_direction(double elevation_rad, double azimuth_rad);
 
@@ -33,8 +33,9 @@ class SkyModel {
   bool made_uniform() const { return made_uniform_; }
 
   // L/L_z in the world direction dir (unit length, not checked). 0 for dir.y < 0; on the
-  // horizon (dir.y = 0) the limit, as in reference/data/sky_reference_values.tsv. The per-pixel
-  // path: at most one acos and two exp, 11–23 ns a call (intermediate sky 37 ns; -O2, Xeon).
+  // horizon (dir.y = 0) the limit, as in tests/data/reference/sky_reference_values.tsv.
+  // The per-pixel path: at most one acos and two exp, 11–23 ns a call (intermediate sky 37 ns;
+  // -O2, Xeon).
   double relative_luminance(const Vec3& dir) const;
   // The same from the cosine of the element's zenith angle and its angle to the sun (radians).
   double relative_luminance(double cos_zenith, double gamma_rad) const;
