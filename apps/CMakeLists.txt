@@ -1,6 +1,6 @@
 # Shared CLI layer (option parsing, error → exit status, diagnostics); not part of libprobe,
 # which never prints.
-add_library(probe_cli STATIC common/tool.cpp)
+add_library(probe_cli STATIC common/tool.cpp common/progress_bar.cpp)
 target_include_directories(probe_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(probe_cli PUBLIC probe CLI11::CLI11)
 

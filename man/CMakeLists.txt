@@ -3,8 +3,8 @@
 # and the overview probe-tools(7) from probe-tools.7.pod, whose tool list and SEE ALSO are made
 # from the NAME lines of the tools' pages, so that it names every tool built and no other.
 string(TIMESTAMP PROBE_MAN_DATE "%Y-%m-%d" UTC)  # honours SOURCE_DATE_EPOCH
-foreach(part probe-options photometry-options io-options report-options exit-status limits-images
-             limits-lights)
+foreach(part probe-options photometry-options io-options report-options progress-options exit-status
+             limits-images limits-lights)
   file(READ ${CMAKE_CURRENT_SOURCE_DIR}/common/${part}.pod content)
   string(TOUPPER ${part} key)
   string(REPLACE "-" "_" key ${key})

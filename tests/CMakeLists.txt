@@ -1,10 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One unit-test binary, one source file per libprobe header, in the header's layer folder
-# (tests/unit/<layer>/<header>_test.cpp).
+# (tests/unit/<layer>/<header>_test.cpp); tests/unit/cli/ tests apps/common.
 file(GLOB_RECURSE UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
 add_executable(unit_tests ${UNIT_SOURCES})
-target_link_libraries(unit_tests PRIVATE probe GTest::gtest GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE probe probe_cli GTest::gtest GTest::gtest_main)
 # The shared test helpers (unit/*.h), and libprobe's private headers for the tests of internals.
 target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit
   ${PROJECT_SOURCE_DIR}/libprobe/src)

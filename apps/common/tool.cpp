@@ -230,7 +230,11 @@ int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int(
 }  // namespace
 
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  g_args.assign(argv + (argc > 0 ? 1 : 0), argv + argc);
+  // Why without --progress / --no-progress: they change nothing a tool writes, and the command
+  // line goes into the outputs' history, which must be the same bytes with or without them.
+  g_args.clear();
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--progress") != 0 && std::strcmp(argv[i], "--no-progress") != 0) g_args.push_back(argv[i]);
   app.set_version_flag("--version", std::string(app.get_name()) + " " + kVersion);
   set_tool_name(app.get_name());
   return finish(parse_and_run(app, argc, argv, body));

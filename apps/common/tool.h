@@ -63,7 +63,8 @@ void add_probe_input_options(CLI::App& app, CommonOptions& o, bool photometry,
 // (CLI11 accepts both), with a usage error (64). Standard output is flushed at the end: a write
 // that failed (a full disk, a closed pipe) makes the status 74, even after --help.
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
-// The arguments run() was given (without the program name), for lights' history.
+// The arguments run() was given (without the program name and --progress / --no-progress), for
+// the outputs' history.
 const std::vector<std::string>& command_line();
 
 // Diagnostics on stderr, prefixed with the tool's name.

@@ -2,6 +2,7 @@
 // sun : sky ratio or a sky model's altitude-dependent one (man/probe-compensate.pod; the
 // pipeline is in probe/pipeline/compensate.h, the decision and the scaling in
 // probe/sun/compensate.h, the disk in probe/sun/bake.h).
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -37,7 +38,10 @@ int run_compensate(Options& o) {
   if (o.light) co.light = *o.light - 1;
   job.probe = c.probe_options(LightsFrom::kFileOrMap, o.lights);
   job.command_line = cli::command_line();
+  cli::ProgressBar bar(std::cerr, "probe-compensate", c.show_progress());
+  job.probe.progress = bar.sink();
   const CompensateResult r = run_compensate(job, cli::diagnostics());
+  bar.end();
   const bool stdout_taken = job.output == "-" || job.lights_out == "-";
   if (c.json) {
     cli::report_stream(stdout_taken) << json_text(compensate_json(job, r)) << "\n";
@@ -80,5 +84,6 @@ int main(int argc, char** argv) {
                  "Angular radius of the baked disk (default: the sun's, 0.2665 at mean distance)")
       ->needs(bk);
   cli::add_probe_input_options(app, o.common, /*photometry=*/false);
+  cli::add_progress_options(app, o.common);
   return cli::run(app, argc, argv, [&] { return run_compensate(o); });
 }

@@ -1,6 +1,7 @@
 // probe-convert: HDRShop's panoramic transformations for our layouts, energy-conserving
 // resampling and rotation, colour-space conversion and previews (man/probe-convert.pod; the
 // pipeline is in probe/pipeline/convert.h).
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -24,7 +25,10 @@ int convert(Options& o) {
   set_io_threads(c.threads);
   o.job.probe = c.probe_options();
   o.job.threads = c.threads;
+  cli::ProgressBar bar(std::cerr, "probe-convert", c.show_progress());
+  o.job.probe.progress = bar.sink();
   const ConvertResult r = run_convert(o.job, cli::diagnostics());
+  bar.end();
   if (c.json) std::cout << json_text(convert_json(o.job, r)) << "\n";
   else print_convert(std::cout, o.job, r);
   return kExitOk;
@@ -54,5 +58,6 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--in-place", o.job.in_place, "Allow the output to be the input file");
   cli::add_probe_input_options(app, o.common, /*photometry=*/true);
+  cli::add_progress_options(app, o.common);
   return cli::run(app, argc, argv, [&] { return convert(o); });
 }

@@ -1,5 +1,6 @@
 // probe-range: dynamic range, illuminance and capture defects of probes, many files per call,
 // in one streaming read each (man/probe-range.pod; the pipeline is in probe/pipeline/range.h).
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -24,6 +25,8 @@ int run_range(Options& o) {
   o.job.probe = c.probe_options();
   o.job.json = c.json;
   o.job.threads = c.threads;
+  cli::ProgressBar bar(std::cerr, "probe-range", c.show_progress());
+  o.job.probe.progress = bar.sink();
   return run_probe_range(o.job, std::cout, cli::diagnostics());
 }
 
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-sources", o.job.no_sources,
                "Skip the source search (the sun : sky ratio): a pass of a few strips, no luminance map");
   cli::add_probe_input_options(app, o.common, /*photometry=*/true);
+  cli::add_progress_options(app, o.common);
   tsv->excludes(app.get_option("--json"));
   return cli::run(app, argc, argv, [&] { return run_range(o); });
 }

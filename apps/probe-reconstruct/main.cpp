@@ -2,6 +2,7 @@
 // calibrated through a sky point (man/probe-reconstruct.pod; the pipeline is in
 // probe/pipeline/reconstruct.h). Place, date, time, zone and orientation are taken from the
 // options or the file; the time of day and the orientation can be derived from the extracted sun.
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -29,7 +30,10 @@ int run_reconstruct(Options& o) {
   ReconstructJob& job = o.job;
   job.probe = c.probe_options(LightsFrom::kFileOrMap, o.lights);
   job.command_line = cli::command_line();
+  cli::ProgressBar bar(std::cerr, "probe-reconstruct", c.show_progress());
+  job.probe.progress = bar.sink();
   const ReconstructResult r = run_reconstruct(job, cli::diagnostics());
+  bar.end();
   const bool stdout_taken = job.output == "-" || job.lights_out == "-";
   std::ostream& os = cli::report_stream(stdout_taken);
   if (c.json) {
@@ -91,5 +95,6 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(100, 1000000))
       ->capture_default_str();
   cli::add_probe_input_options(app, o.common, /*photometry=*/true);
+  cli::add_progress_options(app, o.common);
   return cli::run(app, argc, argv, [&] { return run_reconstruct(o); });
 }

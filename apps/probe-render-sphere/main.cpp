@@ -2,6 +2,7 @@
 // its directional lights, path traced with MIS; --validate checks the light transport against
 // the exact illuminance integrals (man/probe-render-sphere.pod; the pipeline is in
 // probe/pipeline/render_sphere.h, the renderer in probe/render/render.h).
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -25,12 +26,9 @@ int run_render(Options& o) {
   o.job.probe = c.probe_options();
   o.job.json = c.json;
   o.job.threads = c.threads;
-  const bool bar = c.show_progress();
-  return run_render_sphere(o.job, std::cout, cli::diagnostics(), [&](int done, int total, bool last) {
-    if (bar && (done % 8 == 0 || done == total))
-      std::cerr << "\rprobe-render-sphere: " << (100 * done / total) << " %" << (done == total && last ? "\n" : "")
-                << std::flush;
-  });
+  cli::ProgressBar bar(std::cerr, "probe-render-sphere", c.show_progress());
+  o.job.probe.progress = bar.sink();
+  return run_render_sphere(o.job, std::cout, cli::diagnostics(), o.job.probe.progress);
 }
 
 // A material --material and --extra-sphere accept.

@@ -2,6 +2,7 @@
 // Lambertian ground and optional capture defects, with their ground truth (man/probe-sky.pod;
 // the pipeline is in probe/pipeline/sky.h). The sun is placed by its elevation and azimuth, or by
 // a place and a time (NREL SPA), which then also go into the output's capture metadata.
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -23,7 +24,10 @@ struct Options {
 int run(Options& o) {
   cli::set_verbosity(o.common.quiet, o.common.verbose);
   o.job.command_line = cli::command_line();
+  cli::ProgressBar bar(std::cerr, "probe-sky", o.common.show_progress());
+  o.job.progress = bar.sink();
   const SkyResult r = run_sky(o.job, cli::diagnostics());
+  bar.end();
   if (o.common.json) std::cout << json_text(r.json) << "\n";
   else std::cout << r.text;
   return kExitOk;
@@ -96,5 +100,6 @@ int main(int argc, char** argv) {
   app.add_option("--orientation", o.job.orientation_deg,
                  "Compass azimuth the map centre faces (default 0: north)");
   cli::add_threads_option(app, o.job.threads);
+  cli::add_progress_options(app, o.common);
   return cli::run(app, argc, argv, [&] { return run(o); });
 }

@@ -2,6 +2,7 @@
 // surrounding sky and replace them by directional lights of equal illuminance
 // (man/probe-sun-extract.pod; the pipeline is in probe/pipeline/sun_extract.h, the method in
 // probe/sun/extract.h).
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -27,7 +28,10 @@ int run_extract(Options& o) {
   job.probe = c.probe_options();
   job.extract.threads = c.threads;
   job.command_line = cli::command_line();
+  cli::ProgressBar bar(std::cerr, "probe-sun-extract", c.show_progress());
+  job.probe.progress = bar.sink();
   const SunExtractResult r = run_sun_extract(job, cli::diagnostics());
+  bar.end();
   const bool stdout_taken = job.output == "-" || job.lights_out == "-";
   if (c.json) {
     cli::report_stream(stdout_taken) << json_text(sun_extract_json(job, r)) << "\n";
@@ -89,5 +93,6 @@ int main(int argc, char** argv) {
                  "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab (default: the input's when "
                  "lossless, else zip)");
   cli::add_probe_input_options(app, o.common, /*photometry=*/true);
+  cli::add_progress_options(app, o.common);
   return cli::run(app, argc, argv, [&] { return run_extract(o); });
 }

@@ -77,6 +77,13 @@ Probe open_probe(const std::string& path, const ProbeOptions& o) {
     p.lights_name = *o.lights_file;
   }
   p.stream = open_image(path, o.read);
+  p.progress = o.progress;
+  if (p.progress) {
+    const std::size_t slash = path.find_last_of('/');
+    p.progress_label = !o.progress_label.empty() ? o.progress_label
+                       : path == "-"             ? std::string("reading stdin")
+                                                 : "reading " + path.substr(slash == std::string::npos ? 0 : slash + 1);
+  }
   p.meta = p.stream->meta();
   if (!p.lights && o.lights_from == LightsFrom::kFileOrMap && !p.meta.lights_json.empty()) {
     p.lights_name = path + " (probe:lights)";
@@ -94,7 +101,7 @@ void read_probe(Probe* p, const StripFn& also) {
   Image img = Image::uninitialized(p->stream->width(), p->stream->height());
   img.meta = p->meta;
   const std::size_t w = static_cast<std::size_t>(p->stream->width());
-  for_each_strip(*p->stream, [&](int y0, int n, const float* r, const float* g, const float* b) {
+  stream_probe(p, [&](int y0, int n, const float* r, const float* g, const float* b) {
     const std::size_t off = static_cast<std::size_t>(y0) * w, count = static_cast<std::size_t>(n) * w;
     std::memcpy(img.plane(0) + off, r, count * sizeof(float));
     std::memcpy(img.plane(1) + off, g, count * sizeof(float));
@@ -103,6 +110,19 @@ void read_probe(Probe* p, const StripFn& also) {
   });
   p->image = std::move(img);
   p->read = true;
+}
+
+void stream_probe(Probe* p, const StripFn& fn) {
+  if (!p->progress) {
+    for_each_strip(*p->stream, fn);
+    return;
+  }
+  ProgressCounter rows(p->progress, p->progress_label, "rows", p->stream->height());
+  rows.advance(p->stream->next_row());
+  for_each_strip(*p->stream, [&](int y0, int n, const float* r, const float* g, const float* b) {
+    fn(y0, n, r, g, b);
+    rows.advance(n);
+  });
 }
 
 void settle_nits(Probe* p, const ProbeOptions& o, double horizontal_units, const Diagnostics& diag) {

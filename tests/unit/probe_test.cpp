@@ -8,7 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 namespace probe {
 namespace {
@@ -152,6 +156,46 @@ TEST_F(ProbeTest, ReadOnceAndStampTheFacts) {
   EXPECT_EQ(out.layout, "latlong");
   EXPECT_EQ(out.nits_per_unit, 50.0);
   EXPECT_EQ(out.orientation_deg, 10.0);
+}
+
+TEST_F(ProbeTest, ReadingReportsItsRowsToTheProgressSinkAndKeepsThePixels) {
+  const std::string m = map("m.exr", 2.0f, 50.0, 10.0);
+  ProbeOptions o;
+  std::vector<std::int64_t> done;
+  std::string label;
+  o.progress = [&](const ProgressTick& t) {
+    EXPECT_EQ(t.total, 8);
+    EXPECT_STREQ(t.unit, "rows");
+    label = t.label;
+    done.push_back(t.done);
+  };
+  Probe p = open_probe(m, o);
+  read_probe(&p);
+  ASSERT_FALSE(done.empty());
+  EXPECT_EQ(done.back(), 8);
+  for (std::size_t i = 1; i < done.size(); ++i) EXPECT_LE(done[i - 1], done[i]);
+  EXPECT_EQ(label, "reading m.exr");
+  Probe q = open_probe(m, ProbeOptions{});
+  read_probe(&q);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_TRUE(std::equal(p.image.plane(c), p.image.plane(c) + p.image.pixel_count(), q.image.plane(c)));
+}
+
+TEST_F(ProbeTest, StreamingReportsUnderTheLabelGiven) {
+  const std::string m = map("m.exr", 2.0f, 50.0, 10.0);
+  ProbeOptions o;
+  o.progress_label = "3/100 m.exr";
+  std::int64_t last = 0;
+  long rows = 0;
+  o.progress = [&](const ProgressTick& t) {
+    EXPECT_EQ(t.label, "3/100 m.exr");
+    last = t.done;
+  };
+  Probe p = open_probe(m, o);
+  stream_probe(&p, [&](int, int n, const float*, const float*, const float*) { rows += n; });
+  EXPECT_EQ(rows, 8);
+  EXPECT_EQ(last, 8);
+  EXPECT_FALSE(p.read);  // streamed, not kept
 }
 
 TEST_F(ProbeTest, MapAndLightsFromStandardInputAtOnceIsAUsageError) {

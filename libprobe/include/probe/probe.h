@@ -18,6 +18,7 @@
 #include "probe/core/diagnostics.h"
 #include "probe/core/image.h"
 #include "probe/core/layout.h"
+#include "probe/core/progress.h"
 #include "probe/io/image_io.h"
 #include "probe/photometry/lights.h"
 #include "probe/photometry/photometry.h"
@@ -47,6 +48,8 @@ struct ProbeOptions {
   std::optional<double> calibrate_lux;     // --calibrate-lux
   LightsFrom lights_from = LightsFrom::kNone;
   std::optional<std::string> lights_file;  // --lights
+  Progress progress;                       // rows read, reported by read_probe and stream_probe
+  std::string progress_label;              // its label (default: "reading " and the file's name)
 };
 
 struct Probe {
@@ -65,6 +68,8 @@ struct Probe {
   std::unique_ptr<CheckedSource> stream;
   Image image;                          // the pixels, once read whole
   bool read = false;                    // read_probe() has run
+  Progress progress;                    // from ProbeOptions
+  std::string progress_label;
 
   double nits_per_unit() const { return nits.nits_per_unit; }
   int width() const { return layout->width(); }
@@ -80,6 +85,9 @@ Probe open_probe(const std::string& path, const ProbeOptions& options);
 // arrives (one pass for the reading and an analysis). A second call is a logic error.
 using StripFn = std::function<void(int y0, int n, const float* r, const float* g, const float* b)>;
 void read_probe(Probe* probe, const StripFn& also = {});
+// Streams the remaining rows through fn (for_each_strip) without keeping them. Both report the
+// rows read to probe->progress.
+void stream_probe(Probe* probe, const StripFn& fn);
 
 // Chooses the nits per unit by the rule above (horizontal_units: the upper hemisphere's
 // horizontal illuminance in pixel units, for --calibrate-lux), then reconciles the lights with it.

@@ -65,7 +65,7 @@ CompensateResult run_compensate(const CompensateJob& job, const Diagnostics& dia
   PhotometryPass pass(*p.layout, p.weights);
   const auto add = [&](int y0, int n, const float* rr, const float* g, const float* b) { pass.add_rows(y0, n, rr, g, b); };
   if (job.bake) read_probe(&p, add);
-  else for_each_strip(*p.stream, add);
+  else stream_probe(&p, add);
   report_census(p.path, p.stream->census(), p.meta, diag);
   settle_nits(&p, job.probe, pass.horizontal_up(), diag);
   LightsDocument& doc = r.doc = *p.lights;

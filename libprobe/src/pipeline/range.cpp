@@ -61,10 +61,17 @@ std::string verdict(const RangeJob& o, double dr, std::string* why) {
   return "photograph";
 }
 
-Row analyse(const RangeJob& o, const std::string& path, const Diagnostics& diag) {
+// index: the file's place among the inputs (1-based), shown in the progress label.
+Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const Diagnostics& diag) {
   Row row;
   row.file = path;
-  Probe p = open_probe(path, o.probe);
+  ProbeOptions po = o.probe;
+  if (po.progress) {
+    const std::size_t slash = path.find_last_of('/');
+    po.progress_label = std::to_string(index) + "/" + std::to_string(o.inputs.size()) + " " +
+                        (path == "-" ? std::string("stdin") : path.substr(slash == std::string::npos ? 0 : slash + 1));
+  }
+  Probe p = open_probe(path, po);
   const Layout& layout = *p.layout;
   const auto& weights = p.weights;
   const ImageMeta& meta = p.meta;
@@ -72,7 +79,7 @@ Row analyse(const RangeJob& o, const std::string& path, const Diagnostics& diag)
   // The sun : sky ratio needs the sources, which need a luminance map of the whole probe (one
   // float and three bytes per pixel); --no-sources keeps probe-range a pass of a few strips.
   LuminanceMap map;
-  for_each_strip(*p.stream, [&](int y0, int n, const float* r, const float* g, const float* b) {
+  stream_probe(&p, [&](int y0, int n, const float* r, const float* g, const float* b) {
     analysis.add_rows(y0, n, r, g, b);
     if (!o.no_sources) luminance_rows(layout, weights, y0, n, r, g, b, &map, /*chroma=*/true);
   });
@@ -213,10 +220,11 @@ int run_probe_range(const RangeJob& o, std::ostream& out, const Diagnostics& dia
   int worst = kExitOk;
   int failed_checks = 0, bad = 0;
   if (o.tsv) out << [] { std::string h; for (const char* k : kColumns) h += std::string(h.empty() ? "" : "\t") + k; return h; }() << "\n";
-  for (const std::string& path : o.inputs) {
+  for (std::size_t i = 0; i < o.inputs.size(); ++i) {
+    const std::string& path = o.inputs[i];
     Row row;
     try {
-      row = analyse(o, path, diag);
+      row = analyse(o, path, i + 1, diag);
     } catch (const Error& e) {
       row.file = path;
       row.error = e.what();

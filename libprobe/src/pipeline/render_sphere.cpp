@@ -230,8 +230,7 @@ int compose(const RenderJob& o, const Diagnostics& diag) {
 
 }  // namespace
 
-int run_render_sphere(RenderJob& o, std::ostream& out_report, const Diagnostics& diag, const RenderProgress& progress) {
-  
+int run_render_sphere(RenderJob& o, std::ostream& out_report, const Diagnostics& diag, const Progress& progress) {
   RenderSettings& s = o.s;
   if (!o.make_table.empty()) {
     // The generator of tabulated BRDFs: writes the table to -o and renders nothing.
@@ -287,10 +286,12 @@ int run_render_sphere(RenderJob& o, std::ostream& out_report, const Diagnostics&
   if (out) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<Image> imgs;
-    for (std::size_t k = 0; k < lit.size(); ++k)
-      imgs.push_back(lit[k]->scene->render([&](int done, int total) {
-        if (progress) progress(done, total, k + 1 == lit.size());
-      }));
+    for (std::size_t k = 0; k < lit.size(); ++k) {
+      const std::string label =
+          lit.size() > 1 ? "rendering " + std::to_string(k + 1) + "/" + std::to_string(lit.size()) : "rendering";
+      ProgressCounter rows(progress, label, "rows", s.height);
+      imgs.push_back(lit[k]->scene->render([&](int, int) { rows.advance(1); }));
+    }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     diag.info("rendered " + std::string(lit.size() > 1 ? "2 x " : "") + std::to_string(s.width) + "x" +
               std::to_string(s.height) + " at " + std::to_string(s.spp) + " spp in " + format_sig(secs, 3) + " s");

@@ -131,6 +131,7 @@ SkyResult run_sky(const SkyJob& o, const Diagnostics& diag) {
   spec.ground_albedo = o.ground_albedo;
   spec.nits_per_unit = o.nits_per_unit;
   spec.threads = o.threads;
+  spec.progress = o.progress;
   // The absolute scales follow the sky's type unless --ies-sky says otherwise: an overcast type
   // gets RP-21's overcast sky and no direct sun (--sun-illuminance gives it one).
   const IesSky ies = o.ies_sky ? ies_condition(*o.ies_sky) : ies_condition_of(spec.sky);

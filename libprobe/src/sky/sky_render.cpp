@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <set>
 #include <utility>
 
@@ -141,6 +142,8 @@ SkyTruth render_sky(const Layout& layout, const SkyRenderSpec& s, Image* img) {
   // Why 2×2 below 4k: the circumsolar peak varies within a coarse pixel; above 4k the centre
   // sample is within 1e-5 of the pixel mean and costs a quarter.
   const int ss = w >= 4096 ? 1 : 2;
+  ProgressCounter rows(s.progress, "rendering", "rows", h);
+  std::mutex rows_mu;  // strips finish on the workers; the sink is called from one at a time
   parallel_row_strips(h, s.threads, [&](int j0, int j1) {
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i < w; ++i) {
@@ -159,6 +162,10 @@ SkyTruth render_sky(const Layout& layout, const SkyRenderSpec& s, Image* img) {
         for (int c = 0; c < 3; ++c)
           img->at(c, i, j) = static_cast<float>(ls * sky_rgb[c] + lg * ground_rgb[c]);
       }
+    if (s.progress) {
+      std::lock_guard<std::mutex> lock(rows_mu);
+      rows.advance(j1 - j0);
+    }
   });
   if (s.sun_direct_normal_lux > 0.0) {
     const auto disk = disk_coverage(layout, sun, s.sun_angular_radius_rad);

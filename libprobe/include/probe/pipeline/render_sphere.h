@@ -5,6 +5,7 @@
 #pragma once
 
 #include "probe/core/diagnostics.h"
+#include "probe/core/progress.h"
 #include "probe/probe.h"
 #include "probe/render/render.h"
 
@@ -42,11 +43,11 @@ struct RenderJob {
 // A material name --material and --extra-sphere accept: lambert, mirror, ggx, dielectric, table:FILE.
 bool valid_material(const std::string& name);
 
-// Render progress: tiles done of total, and whether this is the last image.
-using RenderProgress = std::function<void(int done, int total, bool last_image)>;
 
 // Runs the job: renders, validates or composes as asked, writing its outputs; --validate's report
-// goes to `report`. Returns the exit status (1 when a validation fails).
-int run_render_sphere(RenderJob& job, std::ostream& report, const Diagnostics& diag, const RenderProgress& progress);
+// goes to `report`. Returns the exit status (1 when a validation fails). The probes' reading and
+// the rendering (rows rendered, "rendering" or "rendering 1/2" with --compare) are reported to
+// `progress`, if given.
+int run_render_sphere(RenderJob& job, std::ostream& report, const Diagnostics& diag, const Progress& progress);
 
 }  // namespace probe

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "probe/core/diagnostics.h"
+#include "probe/core/progress.h"
 #include "probe/pipeline/report.h"
 #include "probe/sky/sky_render.h"
 
@@ -39,6 +40,7 @@ struct SkyJob {
   std::optional<double> orientation_deg;
   int threads = 0;
   std::vector<std::string> command_line;
+  Progress progress;  // rows rendered, if given
 };
 
 struct SkyResult {

@@ -5,6 +5,7 @@
 
 #include "probe/core/image.h"
 #include "probe/core/layout.h"
+#include "probe/core/progress.h"
 #include "probe/sky/sky_model.h"
 
 #include <array>
@@ -27,6 +28,7 @@ struct SkyRenderSpec {
   std::array<double, 3> sun_rgb{1.04, 1.0, 0.9};
   std::array<double, 3> ground_rgb{1.05, 1.0, 0.85};
   int threads = 0;
+  Progress progress;  // rows rendered ("rendering"), if given
 };
 
 // What the render holds by construction (all photometric, before defects).
