@@ -1,10 +1,12 @@
 #include "progress_bar.h"
 
+#include "tool.h"
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ostream>
-#include <algorithm>
 #include <utility>
 
 namespace probe::cli {
@@ -45,9 +47,14 @@ std::string format_progress(const std::string& tool, const ProgressTick& t, doub
 }
 
 ProgressBar::ProgressBar(std::ostream& os, std::string tool, bool enabled, Clock clock)
-    : os_(os), tool_(std::move(tool)), enabled_(enabled), clock_(clock ? std::move(clock) : Clock(steady_seconds)) {}
+    : os_(os), tool_(std::move(tool)), enabled_(enabled), clock_(clock ? std::move(clock) : Clock(steady_seconds)) {
+  if (enabled_) set_before_diagnostic([this] { break_line(); });
+}
 
-ProgressBar::~ProgressBar() { end(); }
+ProgressBar::~ProgressBar() {
+  end();
+  if (enabled_) set_before_diagnostic({});
+}
 
 void ProgressBar::update(const ProgressTick& t) {
   if (!enabled_) return;
@@ -80,6 +87,13 @@ void ProgressBar::draw(double now) {
 Progress ProgressBar::sink() {
   if (!enabled_) return {};
   return [this](const ProgressTick& t) { update(t); };
+}
+
+void ProgressBar::break_line() {
+  if (!drawn_) return;
+  os_ << '\n' << std::flush;
+  drawn_ = false;
+  width_ = 0;
 }
 
 void ProgressBar::end() {

@@ -22,7 +22,8 @@ std::string format_duration(double seconds);
 class ProgressBar {
  public:
   using Clock = std::function<double()>;  // seconds, monotonic
-  // Draws on os when `enabled`; clock defaults to std::chrono::steady_clock.
+  // Draws on os when `enabled`; clock defaults to std::chrono::steady_clock. An enabled bar
+  // breaks its line before each diagnostic (set_before_diagnostic) while it lives.
   ProgressBar(std::ostream& os, std::string tool, bool enabled, Clock clock = {});
   // end()
   ~ProgressBar();
@@ -37,6 +38,8 @@ class ProgressBar {
   // Draws the last report (the throttle may have skipped it) and ends the line with a newline,
   // if anything was reported since the last end.
   void end();
+  // Ends the line drawn so far (a diagnostic follows); the next report draws a new one.
+  void break_line();
 
  private:
   void draw(double now);

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <iostream>
 #include <new>
+#include <utility>
 
 namespace probe::cli {
 namespace {
@@ -24,8 +25,15 @@ std::string g_name = "probe";
 bool g_quiet = false;
 bool g_verbose = false;
 std::vector<std::string> g_args;
+std::function<void()> g_before_diagnostic;
+
+void before_diagnostic() {
+  if (g_before_diagnostic) g_before_diagnostic();
+}
 
 }  // namespace
+
+void set_before_diagnostic(std::function<void()> hook) { g_before_diagnostic = std::move(hook); }
 
 void set_tool_name(const std::string& name) { g_name = name; }
 void set_verbosity(bool quiet, bool verbose) {
@@ -33,13 +41,19 @@ void set_verbosity(bool quiet, bool verbose) {
   g_verbose = verbose;
 }
 void warn(const std::string& m) {
-  if (!g_quiet) std::cerr << g_name << ": warning: " << m << "\n";
+  if (g_quiet) return;
+  before_diagnostic();
+  std::cerr << g_name << ": warning: " << m << "\n";
 }
 void note(const std::string& m) {
-  if (g_verbose) std::cerr << g_name << ": " << m << "\n";
+  if (!g_verbose) return;
+  before_diagnostic();
+  std::cerr << g_name << ": " << m << "\n";
 }
 void info(const std::string& m) {
-  if (!g_quiet) std::cerr << g_name << ": " << m << "\n";
+  if (g_quiet) return;
+  before_diagnostic();
+  std::cerr << g_name << ": " << m << "\n";
 }
 
 ProbeOptions CommonOptions::probe_options(LightsFrom lights_from, const std::optional<std::string>& lights_file) const {
@@ -242,7 +256,10 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
 
 const Diagnostics& diagnostics() {
   static const Diagnostics d{warn, note, info,
-                             [](const std::string& m) { std::cerr << g_name << ": error: " << m << "\n"; }};
+                             [](const std::string& m) {
+                               before_diagnostic();
+                               std::cerr << g_name << ": error: " << m << "\n";
+                             }};
   return d;
 }
 

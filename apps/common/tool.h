@@ -74,6 +74,10 @@ void warn(const std::string& message);
 void note(const std::string& message);   // shown with -v
 void info(const std::string& message);   // shown unless -q
 
+// Called before each diagnostic is printed (empty: nothing): the progress line ends itself there,
+// so that a warning starts on a line of its own (progress_bar.h).
+void set_before_diagnostic(std::function<void()> hook);
+
 // The library's diagnostics sink, wired to warn, note and info.
 const Diagnostics& diagnostics();
 

@@ -1,6 +1,8 @@
 // The tools' progress line (apps/common/progress_bar.h), drawn into a string with a fake clock.
 #include "progress_bar.h"
 
+#include "tool.h"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -65,6 +67,17 @@ TEST_F(ProgressBarTest, TheRateIsTheLabelsOwnAndShorterLinesAreBlankedOver) {
   EXPECT_EQ(last.find("rows/s"), std::string::npos) << last;
   EXPECT_EQ(last.rfind("probe-range: 2/2 b.exr 0%", 0), 0u);
   EXPECT_EQ(last.size(), std::string("probe-range: 1/2 a.exr 50% 500 rows/s 0:01 left").size());  // padded
+}
+
+TEST_F(ProgressBarTest, ADiagnosticStartsOnALineOfItsOwnAndTheNextReportDrawsAgain) {
+  bar.update(tick(label, 10, 100));
+  now += 0.01;
+  set_verbosity(/*quiet=*/false, /*verbose=*/true);
+  note("a note between two reports");  // goes to stderr; the bar's line ends first
+  EXPECT_EQ(os.str().back(), '\n');
+  bar.update(tick(label, 20, 100));  // within 0.1 s, but the line is new
+  EXPECT_NE(os.str().rfind("\rprobe-range: 1/2 a.exr 20%"), std::string::npos) << os.str();
+  set_verbosity(false, false);
 }
 
 TEST(ProgressBar, DisabledDrawsNothingAndGivesNoSink) {
