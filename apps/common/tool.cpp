@@ -16,6 +16,7 @@
 #include <cstring>
 #include <iostream>
 #include <new>
+#include <utility>
 
 namespace probe::cli {
 namespace {
@@ -24,8 +25,15 @@ std::string g_name = "probe";
 bool g_quiet = false;
 bool g_verbose = false;
 std::vector<std::string> g_args;
+std::function<void()> g_before_diagnostic;
+
+void before_diagnostic() {
+  if (g_before_diagnostic) g_before_diagnostic();
+}
 
 }  // namespace
+
+void set_before_diagnostic(std::function<void()> hook) { g_before_diagnostic = std::move(hook); }
 
 void set_tool_name(const std::string& name) { g_name = name; }
 void set_verbosity(bool quiet, bool verbose) {
@@ -33,13 +41,19 @@ void set_verbosity(bool quiet, bool verbose) {
   g_verbose = verbose;
 }
 void warn(const std::string& m) {
-  if (!g_quiet) std::cerr << g_name << ": warning: " << m << "\n";
+  if (g_quiet) return;
+  before_diagnostic();
+  std::cerr << g_name << ": warning: " << m << "\n";
 }
 void note(const std::string& m) {
-  if (g_verbose) std::cerr << g_name << ": " << m << "\n";
+  if (!g_verbose) return;
+  before_diagnostic();
+  std::cerr << g_name << ": " << m << "\n";
 }
 void info(const std::string& m) {
-  if (!g_quiet) std::cerr << g_name << ": " << m << "\n";
+  if (g_quiet) return;
+  before_diagnostic();
+  std::cerr << g_name << ": " << m << "\n";
 }
 
 ProbeOptions CommonOptions::probe_options(LightsFrom lights_from, const std::optional<std::string>& lights_file) const {
@@ -230,7 +244,11 @@ int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int(
 }  // namespace
 
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
-  g_args.assign(argv + (argc > 0 ? 1 : 0), argv + argc);
+  // Why without --progress / --no-progress: they change nothing a tool writes, and the command
+  // line goes into the outputs' history, which must be the same bytes with or without them.
+  g_args.clear();
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--progress") != 0 && std::strcmp(argv[i], "--no-progress") != 0) g_args.push_back(argv[i]);
   app.set_version_flag("--version", std::string(app.get_name()) + " " + kVersion);
   set_tool_name(app.get_name());
   return finish(parse_and_run(app, argc, argv, body));
@@ -238,7 +256,10 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
 
 const Diagnostics& diagnostics() {
   static const Diagnostics d{warn, note, info,
-                             [](const std::string& m) { std::cerr << g_name << ": error: " << m << "\n"; }};
+                             [](const std::string& m) {
+                               before_diagnostic();
+                               std::cerr << g_name << ": error: " << m << "\n";
+                             }};
   return d;
 }
 

@@ -63,7 +63,8 @@ void add_probe_input_options(CLI::App& app, CommonOptions& o, bool photometry,
 // (CLI11 accepts both), with a usage error (64). Standard output is flushed at the end: a write
 // that failed (a full disk, a closed pipe) makes the status 74, even after --help.
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
-// The arguments run() was given (without the program name), for lights' history.
+// The arguments run() was given (without the program name and --progress / --no-progress), for
+// the outputs' history.
 const std::vector<std::string>& command_line();
 
 // Diagnostics on stderr, prefixed with the tool's name.
@@ -72,6 +73,10 @@ void set_verbosity(bool quiet, bool verbose);
 void warn(const std::string& message);
 void note(const std::string& message);   // shown with -v
 void info(const std::string& message);   // shown unless -q
+
+// Called before each diagnostic is printed (empty: nothing): the progress line ends itself there,
+// so that a warning starts on a line of its own (progress_bar.h).
+void set_before_diagnostic(std::function<void()> hook);
 
 // The library's diagnostics sink, wired to warn, note and info.
 const Diagnostics& diagnostics();
