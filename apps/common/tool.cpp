@@ -31,6 +31,13 @@ void before_diagnostic() {
   if (g_before_diagnostic) g_before_diagnostic();
 }
 
+// One diagnostic line in one write: with `make -j` several tools share one stderr, and a line
+// written in pieces interleaves with the others' (a log line "probe-x" … ": error: …").
+void emit(const std::string& line) {
+  std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+  std::cerr.flush();
+}
+
 }  // namespace
 
 void set_before_diagnostic(std::function<void()> hook) { g_before_diagnostic = std::move(hook); }
@@ -43,17 +50,17 @@ void set_verbosity(bool quiet, bool verbose) {
 void warn(const std::string& m) {
   if (g_quiet) return;
   before_diagnostic();
-  std::cerr << g_name << ": warning: " << m << "\n";
+  emit(g_name + ": warning: " + m + "\n");
 }
 void note(const std::string& m) {
   if (!g_verbose) return;
   before_diagnostic();
-  std::cerr << g_name << ": " << m << "\n";
+  emit(g_name + ": " + m + "\n");
 }
 void info(const std::string& m) {
   if (g_quiet) return;
   before_diagnostic();
-  std::cerr << g_name << ": " << m << "\n";
+  emit(g_name + ": " + m + "\n");
 }
 
 ProbeOptions CommonOptions::probe_options(LightsFrom lights_from, const std::optional<std::string>& lights_file) const {
@@ -204,8 +211,8 @@ bool flush_stdout() {
 int finish(int status) {
   if (flush_stdout()) return status;
   const int err = errno;  // 0 when an earlier flush (std::endl) failed and the cause is gone
-  std::cerr << g_name << ": error: \"-\": cannot write standard output"
-            << (err != 0 ? std::string(": ") + std::strerror(err) : std::string()) << "\n";
+  emit(g_name + ": error: \"-\": cannot write standard output" +
+       (err != 0 ? std::string(": ") + std::strerror(err) : std::string()) + "\n");
   return status == kExitOk || status == kExitCheckFailed ? kExitIo : status;
 }
 
@@ -222,21 +229,20 @@ int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int(
     return kExitOk;
   } catch (const CLI::ParseError& e) {
     // Why: CLI11 returns its own codes (105, 106, ...); scripts only know sysexits(3)'s.
-    std::cerr << app.get_name() << ": error: " << e.what() << "\n"
-              << "Run with --help for more information.\n";
+    emit(app.get_name() + ": error: " + e.what() + "\nRun with --help for more information.\n");
     return kExitUsage;
   }
   install_signal_cleanup();
   try {
     return body();
   } catch (const Error& e) {
-    std::cerr << g_name << ": error: " << e.what() << "\n";
+    emit(g_name + ": error: " + e.what() + "\n");
     return e.exit_code();
   } catch (const std::bad_alloc&) {
-    std::cerr << g_name << ": error: out of memory\n";
+    emit(g_name + ": error: out of memory\n");
     return kExitInternal;
   } catch (const std::exception& e) {
-    std::cerr << g_name << ": internal error: " << e.what() << "\n";
+    emit(g_name + ": internal error: " + e.what() + "\n");
     return kExitInternal;
   }
 }
@@ -258,7 +264,7 @@ const Diagnostics& diagnostics() {
   static const Diagnostics d{warn, note, info,
                              [](const std::string& m) {
                                before_diagnostic();
-                               std::cerr << g_name << ": error: " << m << "\n";
+                               emit(g_name + ": error: " + m + "\n");
                              }};
   return d;
 }
