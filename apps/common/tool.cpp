@@ -86,7 +86,7 @@ ReadOptions CommonOptions::read_options() const {
 
 bool CommonOptions::show_progress() const {
   if (no_progress) return false;
-  return progress || ::isatty(STDERR_FILENO);
+  return progress || (!quiet && ::isatty(STDERR_FILENO));
 }
 
 void add_layout_option(CLI::App& app, CommonOptions& o) {
@@ -123,7 +123,7 @@ void add_read_options(CLI::App& app, CommonOptions& o) {
 
 void add_report_options(CLI::App& app, CommonOptions& o) {
   app.add_flag("--json", o.json, "Machine-readable results on stdout, one JSON object per line");
-  app.add_flag("-q,--quiet", o.quiet, "No warnings or notes on stderr");
+  app.add_flag("-q,--quiet", o.quiet, "No warnings, notes or progress on stderr");
   app.add_flag("-v,--verbose", o.verbose, "More notes on stderr");
   app.get_option("--quiet")->excludes("--verbose");
 }

@@ -112,6 +112,12 @@ void read_probe(Probe* p, const StripFn& also) {
   p->read = true;
 }
 
+PhotometryPass read_probe_measured(Probe* p) {
+  PhotometryPass pass(*p->layout, p->weights);
+  read_probe(p, [&](int y0, int n, const float* r, const float* g, const float* b) { pass.add_rows(y0, n, r, g, b); });
+  return pass;
+}
+
 void stream_probe(Probe* p, const StripFn& fn) {
   if (!p->progress) {
     for_each_strip(*p->stream, fn);

@@ -43,6 +43,11 @@ if(SCRIPT)
     CHECK "probe-range --json ${SAMPLE} > b.json && cmp a.json b.json")
   cli_test(progress.range.terminal-no-progress RC 0
     CMD "${SCRIPT} -qec 'probe-range --json --no-progress ${SAMPLE} > a.json' /dev/null" STDOUT "^$")
+  cli_test(progress.range.terminal-quiet RC 0
+    CMD "${SCRIPT} -qec 'probe-range -q --json ${SAMPLE} > a.json' /dev/null" STDOUT "^$")
+  cli_test(progress.range.terminal-quiet-progress RC 0
+    CMD "${SCRIPT} -qec 'probe-range -q --progress --json ${SAMPLE} > a.json' /dev/null"
+    STDOUT "^\rprobe-range: 1/1 rooitou_park_1k.hdr ${P_PCT}.*100%[^\n]*\n$")
 endif()
 
 # The tools with nothing long to report do not take the options.

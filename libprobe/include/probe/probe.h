@@ -85,6 +85,9 @@ Probe open_probe(const std::string& path, const ProbeOptions& options);
 // arrives (one pass for the reading and an analysis). A second call is a logic error.
 using StripFn = std::function<void(int y0, int n, const float* r, const float* g, const float* b)>;
 void read_probe(Probe* probe, const StripFn& also = {});
+// read_probe() with the photometry of the image (measure()'s, bit for bit: the pass sums row by
+// row) taken in the same pass rather than a second one over the image in memory.
+PhotometryPass read_probe_measured(Probe* probe);
 // Streams the remaining rows through fn (for_each_strip) without keeping them. Both report the
 // rows read to probe->progress.
 void stream_probe(Probe* probe, const StripFn& fn);

@@ -57,13 +57,12 @@ ConvertResult run_convert(const ConvertJob& o, const Diagnostics& diag) {
 
   ConvertResult r{open_probe(o.input, o.probe), {}, {}, {}, 0, 0, 0};
   Probe& p = r.probe;
-  read_probe(&p);
+  const PhotometryPass before = read_probe_measured(&p);
   Image& img = p.image;
   report_census(o.input, p.stream->census(), img.meta, diag);
   const Layout& in_layout = *p.layout;
   const double orientation = p.orientation_deg;
   const auto& weights = p.weights;
-  const PhotometryPass before = measure(img, in_layout, weights);
   settle_nits(&p, o.probe, before.horizontal_up(), diag);
   const NitsChoice& nits = p.nits;
 

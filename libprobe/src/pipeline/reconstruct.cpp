@@ -102,11 +102,11 @@ ReconstructResult run_reconstruct(const ReconstructJob& o, const Diagnostics& di
   // Inputs: the cut probe and its lights.
   ReconstructResult x{open_probe(o.input, o.probe), {}, {}, {}, {}, {}, {}, 0, 0, 0, {}};
   Probe& p = x.probe;
-  read_probe(&p);
+  const double horizontal_units = read_probe_measured(&p).horizontal_up();
   Image& img = p.image;
   const Layout& layout = *p.layout;
   const auto& weights = p.weights;
-  settle_nits(&p, o.probe, measure(img, layout, weights).horizontal_up(), diag);
+  settle_nits(&p, o.probe, horizontal_units, diag);
   const double k = p.nits_per_unit();
   if (!p.lights) throw UsageError("no lights: give --lights LIGHTS.json (from probe-sun-extract)", o.input);
   LightsDocument& doc = x.doc = *p.lights;

@@ -55,9 +55,9 @@ std::unique_ptr<Lit> load(const RenderJob& o, const std::string& path, const std
   po.lights_from = !lights_path.empty() ? LightsFrom::kFile : o.no_lights ? LightsFrom::kNone : LightsFrom::kFileOrMap;
   if (!lights_path.empty()) po.lights_file = lights_path;
   Probe p = open_probe(path, po);
-  read_probe(&p);
+  const double horizontal_units = read_probe_measured(&p).horizontal_up();
   report_census(path, p.stream->census(), p.image.meta, diag);
-  settle_nits(&p, po, measure(p.image, *p.layout, p.weights).horizontal_up(), diag);
+  settle_nits(&p, po, horizontal_units, diag);
   l->env = std::move(p.image);
   l->layout = std::move(p.layout);
   l->weights = p.weights;
