@@ -84,16 +84,15 @@ timed() {
   echo "$best_w $best_c"
 }
 
-make_lib() {
-  make -s -f "$root/examples/batch/Makefile" -j"$jobs" PROBES="$dir/probes" OUT="$dir/out" "$@"
-}
 targets=$(cd "$dir/probes" && for f in *; do printf '%s/out/%s/compensated.json ' "$dir" "${f%.*}"; done)
 
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 set -- $(timed "$dir/bare" make -s -f "$dir/bare.mk" -j"$jobs"); bare_w=$1; bare_c=$2
-set -- $(timed "$dir/out" make_lib "$dir/out/qa.tsv"); qa_w=$1; qa_c=$2
+lib="make -s -f $root/examples/batch/Makefile -j$jobs PROBES=$dir/probes OUT=$dir/out"
 # shellcheck disable=SC2086
-set -- $(timed "$dir/out" make_lib "$dir/out/qa.tsv" $targets); rules_w=$1; rules_c=$2
+set -- $(timed "$dir/out" $lib "$dir/out/qa.tsv"); qa_w=$1; qa_c=$2
+# shellcheck disable=SC2086
+set -- $(timed "$dir/out" $lib "$dir/out/qa.tsv" $targets); rules_w=$1; rules_c=$2
 n=$(ls "$dir/probes" | wc -l)
 printf 'probes\t%s x %dx%d (make -j%s; load at start %s)\n' "$n" "$width" $((width / 2)) "$jobs" "$load"
 printf 'step\twall_s\tcpu_s\twall_s_per_probe\tcpu_s_per_probe\twall_vs_bare\tcpu_vs_bare\n'
