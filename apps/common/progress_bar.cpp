@@ -2,10 +2,13 @@
 
 #include "tool.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <ostream>
 #include <utility>
 
@@ -102,6 +105,22 @@ void ProgressBar::end() {
   os_ << '\n' << std::flush;
   pending_ = drawn_ = false;
   width_ = 0;
+}
+
+ResultsOut::ResultsOut(ProgressBar& bar)
+    : ending_(::isatty(STDOUT_FILENO) != 0), buf_(std::cout.rdbuf(), &bar), os_(&buf_) {}
+
+std::ostream& ResultsOut::stream() { return ending_ ? os_ : std::cout; }
+
+ResultsOut::EndingBuf::int_type ResultsOut::EndingBuf::overflow(int_type c) {
+  if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+  bar_->end();
+  return target_->sputc(traits_type::to_char_type(c));
+}
+
+std::streamsize ResultsOut::EndingBuf::xsputn(const char* s, std::streamsize n) {
+  bar_->end();
+  return target_->sputn(s, n);
 }
 
 }  // namespace probe::cli

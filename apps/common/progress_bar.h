@@ -7,7 +7,8 @@
 
 #include <cstdint>
 #include <functional>
-#include <iosfwd>
+#include <ostream>
+#include <streambuf>
 #include <string>
 
 namespace probe::cli {
@@ -56,6 +57,34 @@ class ProgressBar {
   bool pending_ = false;       // reported since the last end()
   bool drawn_ = false;         // something is on the line
   std::size_t width_ = 0;      // the longest line on it (shorter ones are padded over it)
+};
+
+// Standard output for a tool whose pipeline writes results while its bar lives (probe-range's
+// rows, probe-render-sphere's report): when standard output is a terminal, each write first ends
+// the progress line (ProgressBar::end()), so that a result never lands on it; otherwise
+// stream() is std::cout itself. Lives inside the bar's lifetime.
+class ResultsOut {
+ public:
+  explicit ResultsOut(ProgressBar& bar);
+  std::ostream& stream();
+
+ private:
+  class EndingBuf : public std::streambuf {
+   public:
+    EndingBuf(std::streambuf* target, ProgressBar* bar) : target_(target), bar_(bar) {}
+
+   protected:
+    int_type overflow(int_type c) override;
+    std::streamsize xsputn(const char* s, std::streamsize n) override;
+    int sync() override { return target_->pubsync(); }
+
+   private:
+    std::streambuf* target_;
+    ProgressBar* bar_;
+  };
+  bool ending_;
+  EndingBuf buf_;
+  std::ostream os_;
 };
 
 }  // namespace probe::cli

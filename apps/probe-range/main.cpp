@@ -27,7 +27,8 @@ int run_range(Options& o) {
   o.job.threads = c.threads;
   cli::ProgressBar bar(std::cerr, "probe-range", c.show_progress());
   o.job.probe.progress = bar.sink();
-  return run_probe_range(o.job, std::cout, cli::diagnostics());
+  cli::ResultsOut out(bar);
+  return run_probe_range(o.job, out.stream(), cli::diagnostics());
 }
 
 }  // namespace

@@ -28,7 +28,8 @@ int run_render(Options& o) {
   o.job.threads = c.threads;
   cli::ProgressBar bar(std::cerr, "probe-render-sphere", c.show_progress());
   o.job.probe.progress = bar.sink();
-  return run_render_sphere(o.job, std::cout, cli::diagnostics(), o.job.probe.progress);
+  cli::ResultsOut out(bar);
+  return run_render_sphere(o.job, out.stream(), cli::diagnostics(), o.job.probe.progress);
 }
 
 // A material --material and --extra-sphere accept.

@@ -43,6 +43,11 @@ if(SCRIPT)
     CHECK "probe-range --json ${SAMPLE} > b.json && cmp a.json b.json")
   cli_test(progress.range.terminal-no-progress RC 0
     CMD "${SCRIPT} -qec 'probe-range --json --no-progress ${SAMPLE} > a.json' /dev/null" STDOUT "^$")
+  # Results written to the terminal too: the progress line is ended (at 100 %) before the
+  # table, and nothing is drawn after it.
+  cli_test(progress.range.terminal-table RC 0
+    CMD "${SCRIPT} -qec 'probe-range ${SAMPLE} ${SAMPLE}' /dev/null"
+    STDOUT "^\rprobe-range: 1/2 [^\n]*2/2 rooitou_park_1k.hdr 100%[^\n]*\n+file +layout[^\r]*\r?\n[^\r]*\r?\n[^\r]*\r?\n2 probes: [^\r\n]*\r?\n$")
   cli_test(progress.range.terminal-quiet RC 0
     CMD "${SCRIPT} -qec 'probe-range -q --json ${SAMPLE} > a.json' /dev/null" STDOUT "^$")
   cli_test(progress.range.terminal-quiet-progress RC 0
