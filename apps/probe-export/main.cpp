@@ -2,6 +2,7 @@
 // Mitsuba 3, Blender, USD, glTF 2.0 or pbrt-v4, in that renderer's own frame and units
 // (man/probe-export.pod; the pipeline is in probe/pipeline/export.h, the writers in
 // probe/export/writers.h).
+#include "progress_bar.h"
 #include "tool.h"
 
 #include "probe/core/error.h"
@@ -30,7 +31,10 @@ int run_export_tool(Options& o) {
   ExportJob& job = o.job;
   job.target = parse_export_target(o.target);
   job.probe = c.probe_options(LightsFrom::kFileOrMap, o.lights);
+  cli::ProgressBar bar(std::cerr, "probe-export", c.show_progress());
+  job.probe.progress = bar.sink();
   const ExportResult r = run_export(job, cli::diagnostics());
+  bar.end();
   if (c.json) {
     std::cout << json_text(export_json(job, r)) << "\n";
     return kExitOk;
@@ -58,5 +62,6 @@ int main(int argc, char** argv) {
   app.add_option("--map-width", o.job.map_width, "Width of the copy in pixels (default: the input's resolution)")
       ->check(CLI::PositiveNumber);
   cli::add_probe_input_options(app, o.common, /*photometry=*/true);
+  cli::add_progress_options(app, o.common);
   return cli::run(app, argc, argv, [&] { return run_export_tool(o); });
 }

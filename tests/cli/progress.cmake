@@ -31,6 +31,8 @@ progress_test(reconstruct
   "${P_CUT}" "probe-reconstruct: reading in.cut.exr ${P_PCT}[^\n]*100%")
 progress_test(render-sphere "probe-render-sphere -q ../in.exr --width 32 --height 24 --spp 2 -o out.exr" "${P_SKY}"
   "probe-render-sphere: reading in.exr ${P_PCT}[^\n]*rendering [^\n]*100%")
+progress_test(export "probe-export -q ../in.cut.exr --lights ../in.l.json --target pbrt --copy-map -o out.pbrt > out.txt"
+  "${P_CUT}" "probe-export: reading in.cut.exr ${P_PCT}[^\n]*100%")
 progress_test(sky "probe-sky -q --sun-elevation 40 --width 256 -o out.exr --truth out.t.json > out.txt" ""
   "probe-sky: rendering ${P_PCT}[^\n]*100%")
 
@@ -55,7 +57,5 @@ if(SCRIPT)
     STDOUT "^\rprobe-range: 1/1 rooitou_park_1k.hdr ${P_PCT}.*100%[^\n]*\n$")
 endif()
 
-# The tools with nothing long to report do not take the options.
+# The tool with nothing long to report does not take the options.
 cli_test(progress.sunpos-refuses RC 64 CMD "probe-sunpos --progress" STDERR "not expected: --progress")
-cli_test(progress.export-refuses RC 64 CMD "probe-export x.exr --target pbrt -o ok.pbrt --progress"
-  STDERR "not expected: --progress")
