@@ -2,6 +2,7 @@
 #include "probe/pipeline/range.h"
 
 #include "probe/core/error.h"
+#include "core/parallel.h"
 #include "probe/core/json_text.h"
 #include "probe/core/number_format.h"
 #include "probe/photometry/range.h"
@@ -9,10 +10,15 @@
 #include "probe/sun/extract.h"
 
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <ostream>
 
 namespace probe {
 namespace {
+
+// The source map's tiles (SourceMapBuilder): 2^23 pixels, ~50 MB, every tile of a 4k probe.
+constexpr std::size_t kSourceMapBudgetPixels = std::size_t{1} << 23;
 
 struct Row {
   std::string file;
@@ -76,22 +82,52 @@ Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const
   const auto& weights = p.weights;
   const ImageMeta& meta = p.meta;
   RangeAnalysis analysis(layout, weights, o.plateau_pixels, meta.pixel_type == "half");
-  // The sun : sky ratio needs the sources, which need a luminance map of the whole probe (one
+  // The sun : sky ratio needs the sources: SourceMapBuilder keeps, of a lat-long probe, only
+  // the tiles around its bright pixels (other layouts: a luminance map of the whole probe, one
   // float and three bytes per pixel); --no-sources keeps probe-range a pass of a few strips.
-  LuminanceMap map;
+  // Why no budget from stdin: it cannot be read again if the kept tiles fall short.
+  const bool from_stdin = path == "-";
+  std::optional<SourceMapBuilder> builder;
+  if (!o.no_sources)
+    builder.emplace(layout, weights, /*chroma=*/true,
+                    from_stdin ? std::numeric_limits<std::size_t>::max() : kSourceMapBudgetPixels);
+  // The analysis and the map share the cores: with the map, each takes one side of a strip.
+  analysis.set_threads(builder ? 1 : o.threads);
   stream_probe(&p, [&](int y0, int n, const float* r, const float* g, const float* b) {
-    analysis.add_rows(y0, n, r, g, b);
-    if (!o.no_sources) luminance_rows(layout, weights, y0, n, r, g, b, &map, /*chroma=*/true);
+    if (!builder) {
+      analysis.add_rows(y0, n, r, g, b);
+      return;
+    }
+    const int team = run_team(o.threads, 2, [&](int t) {
+      if (t == 0) analysis.add_rows(y0, n, r, g, b);
+      else builder->add_rows(y0, n, r, g, b);
+    });
+    if (team < 2) builder->add_rows(y0, n, r, g, b);
   });
   settle_nits(&p, o.probe, analysis.horizontal_units(), diag);
   const NitsChoice& nits = p.nits;
   const RangeResult res = analysis.finish(nits.nits_per_unit);
   std::optional<ExtractResult> sources;
-  if (!o.no_sources) {
+  if (builder) {
     ExtractOptions eo;
     eo.nits_per_unit = nits.nits_per_unit;
     eo.threads = o.threads;
-    sources = analyse_sources(map, layout, weights, res.defects, eo);
+    {
+      const LuminanceMap map = builder->finish();
+      builder.reset();
+      sources = analyse_sources(map, layout, weights, res.defects, eo);
+    }
+    if (sources->map_incomplete) {
+      // More bright tiles than the budget holds, and some below a segment's T_min were
+      // dropped: a second read keeps every tile (exact, at the cost of the read and memory).
+      ProbeOptions again = po;
+      again.progress = Progress{};
+      Probe q = open_probe(path, again);
+      SourceMapBuilder all(layout, weights, /*chroma=*/true, std::numeric_limits<std::size_t>::max());
+      stream_probe(&q, [&](int y0, int n, const float* r, const float* g, const float* b) { all.add_rows(y0, n, r, g, b); });
+      const LuminanceMap map = all.finish();
+      sources = analyse_sources(map, layout, weights, res.defects, eo);
+    }
   }
   const PixelCensus& census = p.stream->census();
   const DefectReport& d = res.defects;

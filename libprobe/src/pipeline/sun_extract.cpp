@@ -1,6 +1,8 @@
 // probe-sun-extract's pipeline (probe/pipeline/sun_extract.h).
 #include "probe/pipeline/sun_extract.h"
 
+#include "core/parallel.h"
+
 #include "probe/core/error.h"
 #include "probe/core/number_format.h"
 #include "probe/io/image_io.h"
@@ -68,11 +70,18 @@ SunExtractResult run_sun_extract(const SunExtractJob& job, const Diagnostics& di
   // luminance map run on the strips as they arrive.
   const bool half_source = p.meta.pixel_type == "half";
   RangeAnalysis analysis(*p.layout, p.weights, job.plateau_pixels, half_source, /*statistics=*/false);
-  LuminanceMap map;
+  // Lat-long: only the tiles around bright pixels (SourceMapBuilder); when they fall short
+  // the extraction makes the whole map from the image.
+  SourceMapBuilder builder(*p.layout, p.weights, /*chroma=*/false);
+  analysis.set_threads(1);  // the map takes the other core
   read_probe(&p, [&](int y0, int n, const float* rr, const float* g, const float* b) {
-    analysis.add_rows(y0, n, rr, g, b);
-    luminance_rows(*p.layout, p.weights, y0, n, rr, g, b, &map);
+    const int team = run_team(job.extract.threads, 2, [&](int t) {
+      if (t == 0) analysis.add_rows(y0, n, rr, g, b);
+      else builder.add_rows(y0, n, rr, g, b);
+    });
+    if (team < 2) builder.add_rows(y0, n, rr, g, b);
   });
+  const LuminanceMap map = builder.finish();
   report_census(p.path, p.stream->census(), p.image.meta, diag);
   settle_nits(&p, job.probe, analysis.horizontal_units(), diag);
   r.range = analysis.finish(p.nits_per_unit());

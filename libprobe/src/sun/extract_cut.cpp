@@ -102,7 +102,10 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
   const double clip_level = defects.max_channel - half_step(defects.max_channel);
   const float plateau = plateau_level_units(defects);
   auto value = [&](std::int64_t p) -> std::array<float, 3> {
-    if (!img) return {map.y[p], map.y[p], map.y[p]};
+    if (!img) {
+      const float y = map.lum(p);
+      return {y, y, y};
+    }
     return {img->plane(0)[p], img->plane(1)[p], img->plane(2)[p]};
   };
   auto luminance = [&](const std::array<double, 3>& c) {
@@ -128,7 +131,7 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
             if (layer == 0 && owner.at(n) != index) borders->insert(owner.at(n));
             continue;
           }
-          if (map.seg[n] == kMasked || !ring_set.insert(n).second) continue;
+          if (map.segment(n) == kMasked || !ring_set.insert(n).second) continue;
           next.push_back(n);
         }
       }
@@ -187,7 +190,7 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
         const auto orig = value(p);
         const auto fill = fill_at(d, samples, level);
         const double lo = luminance({orig[0], orig[1], orig[2]}), lf = luminance(fill);
-        if (p == peak || lo >= kShrink * lf || (r.plateau && map.y[p] >= plateau)) keep.push_back(p);
+        if (p == peak || lo >= kShrink * lf || (r.plateau && map.lum(p) >= plateau)) keep.push_back(p);
       }
       if (keep.size() == pixels.size()) break;
       std::unordered_set<std::int64_t> kept(keep.begin(), keep.end());
@@ -209,7 +212,7 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
     Vec3 v(0.0, 0.0, 0.0);
     double omega_sum = 0.0, fill_y_omega = 0.0, max_channel = 0.0;
     double red_sum = 0.0, blue_sum = 0.0;  // ΔY·Ω-weighted R/Y and B/Y (luminance-only maps)
-    const bool chroma = !img && !map.chroma.empty();
+    const bool chroma = !img && map.has_chroma();
     std::vector<Vec3> dirs(pixels.size());
     std::vector<double> dy_omega(pixels.size());
     for (std::size_t n = 0; n < pixels.size(); ++n) {
@@ -234,8 +237,9 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
       const double dy = luminance(removed);
       dy_omega[n] = dy * omega;
       if (chroma) {
-        red_sum += dy * omega * chroma_ratio(map.chroma[2 * p]);
-        blue_sum += dy * omega * chroma_ratio(map.chroma[2 * p + 1]);
+        const std::uint8_t* code = map.chroma_of(p);
+        red_sum += dy * omega * chroma_ratio(code[0]);
+        blue_sum += dy * omega * chroma_ratio(code[1]);
       }
       c.removed_y_sr += dy * omega;
       c.removed_up_sr += dy * layout.up_weight(i, j);
@@ -267,7 +271,7 @@ std::vector<CutSource> cut_sources(const LuminanceMap& map, const Image* img, co
     l.solid_angle_sr = omega_sum;
     l.angular_radius_deg = std::acos(std::clamp(1.0 - omega_sum / (2.0 * kPi), -1.0, 1.0)) / kDeg;
     l.pixels = static_cast<int>(pixels.size());
-    l.peak_nits = map.y[static_cast<std::int64_t>(r.peak_y) * width + r.peak_x] * k;
+    l.peak_nits = map.lum(static_cast<std::int64_t>(r.peak_y) * width + r.peak_x) * k;
     l.saturated = defects.clipped() && max_channel >= clip_level;
     if (l.saturated) {
       std::string why;
@@ -420,6 +424,10 @@ ExtractResult finish(const LuminanceMap& map, const Image* img, const Layout& la
                      const ExtractOptions& o) {
   ExtractResult res;
   res.segments = segment_coefficients(map, layout, o);
+  if (!map_covers_search(map, res.segments, defects, o)) {
+    res.map_incomplete = true;
+    return res;
+  }
   const auto regions = find_sources(map, layout, res.segments, defects, o);
   res.regions_found = static_cast<int>(regions.size());
   res.sources = cut_sources(map, img, layout, weights, regions, res.segments, defects, o);
@@ -449,6 +457,11 @@ ExtractResult extract_sources(Image* img, const Layout& layout, const std::array
   LuminanceMap own;
   if (!given) luminance_map(*img, layout, weights, o.threads, &own);
   ExtractResult res = finish(given ? *given : own, img, layout, weights, defects, o);
+  if (res.map_incomplete) {
+    // A sparse map that dropped tiles the search needs: the whole map, from the image.
+    luminance_map(*img, layout, weights, o.threads, &own);
+    res = finish(own, img, layout, weights, defects, o);
+  }
   if (cut) apply_cut(res.sources, img);
   return res;
 }

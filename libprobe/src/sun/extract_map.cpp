@@ -194,8 +194,10 @@ std::vector<Segment> segment_coefficients(const LuminanceMap& map, const Layout&
     layout.row_weights(j, omega.data(), nullptr, nullptr);
     const std::size_t off = static_cast<std::size_t>(j) * map.width;
     for (int i = 0; i < map.width; i += stride) {
-      const int s = map.seg[off + i];
-      if (s != kMasked) hist[s].add(std::max(0.0f, map.y[off + i]), omega[i]);
+      const int s = map.segment(static_cast<std::int64_t>(off + i));
+      const float y = map.sparse ? map.sample_y[static_cast<std::size_t>(j / stride) * map.sample_width + i / stride]
+                                 : map.y[off + i];
+      if (s != kMasked) hist[s].add(std::max(0.0f, y), omega[i]);
     }
   }
   const double k = o.nits_per_unit;

@@ -51,21 +51,40 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
   // Peaks: every pixel above its segment's threshold, brightest first.
   std::vector<std::pair<float, std::int64_t>> peaks;
   std::mutex mutex;
-  parallel_row_strips(map.height, o.threads, [&](int j0, int j1) {
-    std::vector<std::pair<float, std::int64_t>> local;
-    for (int j = j0; j < j1; ++j) {
-      const std::size_t off = static_cast<std::size_t>(j) * map.width;
-      for (int i = 0; i < map.width; ++i) {
-        const int s = map.seg[off + i];
-        if (s == kMasked) continue;
-        const float y = map.y[off + i];
-        if (y > peak_units[s] || (y >= plateau && (s < kSegments / 2 || o.lower_hemisphere)))
-          local.emplace_back(y, off + i);
+  auto is_peak = [&](int s, float y) {
+    return y > peak_units[s] || (y >= plateau && (s < kSegments / 2 || o.lower_hemisphere));
+  };
+  if (!map.sparse) {
+    parallel_row_strips(map.height, o.threads, [&](int j0, int j1) {
+      std::vector<std::pair<float, std::int64_t>> local;
+      for (int j = j0; j < j1; ++j) {
+        const std::size_t off = static_cast<std::size_t>(j) * map.width;
+        for (int i = 0; i < map.width; ++i) {
+          const int s = map.seg[off + i];
+          if (s == kMasked) continue;
+          const float y = map.y[off + i];
+          if (is_peak(s, y)) local.emplace_back(y, off + i);
+        }
       }
+      std::lock_guard<std::mutex> lock(mutex);
+      peaks.insert(peaks.end(), local.begin(), local.end());
+    });
+  } else {
+    // Only kept tiles can hold a peak (map_covers_search); the sort below fixes the order.
+    constexpr int T = LuminanceMap::kTile;
+    for (std::size_t t = 0; t < map.tile_slot.size(); ++t) {
+      if (map.tile_slot[t] < 0) continue;
+      const int i0 = static_cast<int>(t % map.tiles_x) * T, j0 = static_cast<int>(t / map.tiles_x) * T;
+      for (int j = j0; j < std::min(map.height, j0 + T); ++j)
+        for (int i = i0; i < std::min(map.width, i0 + T); ++i) {
+          const std::int64_t p = static_cast<std::int64_t>(j) * map.width + i;
+          const int s = map.segment(p);
+          if (s == kMasked) continue;
+          const float y = map.lum(p);
+          if (is_peak(s, y)) peaks.emplace_back(y, p);
+        }
     }
-    std::lock_guard<std::mutex> lock(mutex);
-    peaks.insert(peaks.end(), local.begin(), local.end());
-  });
+  }
   std::sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
   });
@@ -79,7 +98,7 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
     SourceRegion r;
     r.peak_x = static_cast<int>(p % map.width);
     r.peak_y = static_cast<int>(p / map.width);
-    r.segment = map.seg[p];
+    r.segment = map.segment(p);
     const bool upper = r.segment < kSegments / 2;
     r.plateau = value >= plateau;
     // Why 1/1.5 of the clip level for a plateau: the pixels the disc covers in part (its rim, the
@@ -98,8 +117,8 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
       sphere_neighbours(layout, static_cast<int>(q % map.width), static_cast<int>(q / map.width), &around);
       for (const std::int64_t n : around) {
         if (taken.contains(n)) continue;
-        const int s = map.seg[n];
-        if (s == kMasked || !(map.y[n] > floor_units)) continue;
+        const int s = map.segment(n);
+        if (s == kMasked || !(map.lum(n) > floor_units)) continue;
         if (!o.lower_hemisphere && upper && s >= kSegments / 2) continue;
         Vec3 d;
         if (!layout.pixel_direction(static_cast<int>(n % map.width), static_cast<int>(n / map.width), &d) ||

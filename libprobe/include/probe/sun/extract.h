@@ -39,7 +39,9 @@
 #include "probe/photometry/range.h"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -99,8 +101,78 @@ struct LuminanceMap {
   std::vector<std::uint8_t, DefaultInitAllocator<std::uint8_t>> chroma;  // 2 per pixel
   // Per segment: ∫ Y dΩ and ∫ dΩ over every pixel (the segment's mean).
   std::vector<double> seg_sum_l, seg_sum_omega;
-  float at(int i, int j) const { return y[static_cast<std::size_t>(j) * width + i]; }
+
+  // Sparse maps (SourceMapBuilder; lat-long only): y, seg and chroma stay empty, and only the
+  // tiles of kTile² pixels near a bright pixel hold their luminance and chroma codes.
+  static constexpr int kTile = 16;
+  bool sparse = false;
+  int tiles_x = 0;
+  std::vector<std::int32_t> tile_slot;      // per tile (row-major): its slot, −1 when not kept
+  std::vector<float> tile_y;                // kTile² per slot, row-major within the tile
+  std::vector<std::uint8_t> tile_chroma;    // 2·kTile² per slot
+  // Every pixel of a tile not kept has a luminance at most `kept_above` (−∞: every tile kept).
+  float kept_above = -INFINITY;
+  std::vector<std::uint8_t> row_segment;    // lat-long: the segment band of each row (kMasked)
+  std::vector<std::uint8_t> column_sector;  // and the azimuth sector of each column
+  // segment_coefficients' sample: every sample_stride-th row and column, row-major.
+  int sample_stride = 1, sample_width = 0;
+  std::vector<float> sample_y;
+
+  float at(int i, int j) const { return lum(static_cast<std::int64_t>(j) * width + i); }
+  // Pixel p = j · width + i: its luminance (−∞ in a tile a sparse map did not keep), segment,
+  // and chroma codes (nullptr without them).
+  float lum(std::int64_t p) const {
+    if (!sparse) return y[p];
+    const std::int32_t slot = tile_slot[tile_of(p)];
+    return slot < 0 ? -INFINITY : tile_y[static_cast<std::size_t>(slot) * kTile * kTile + in_tile(p)];
+  }
+  int segment(std::int64_t p) const {
+    if (!sparse) return seg[p];
+    const int s = row_segment[p / width];
+    return s == 255 ? 255 : s + column_sector[p % width];
+  }
+  bool has_chroma() const { return sparse ? !tile_chroma.empty() : !chroma.empty(); }
+  const std::uint8_t* chroma_of(std::int64_t p) const {
+    if (!sparse) return chroma.data() + 2 * p;
+    const std::int32_t slot = tile_slot[tile_of(p)];
+    return tile_chroma.data() + 2 * (static_cast<std::size_t>(slot) * kTile * kTile + in_tile(p));
+  }
+  std::size_t tile_of(std::int64_t p) const {
+    return static_cast<std::size_t>((p / width) / kTile) * tiles_x + static_cast<std::size_t>((p % width) / kTile);
+  }
+  static std::size_t in_tile_of(int i, int j) { return static_cast<std::size_t>(j % kTile) * kTile + i % kTile; }
+  std::size_t in_tile(std::int64_t p) const { return in_tile_of(static_cast<int>(p % width), static_cast<int>(p / width)); }
 };
+
+// Builds the map the source search needs while a probe streams (probe-range), without the
+// full-resolution luminance map on lat-long probes: during the stream it keeps each 16² tile's
+// largest luminance and, of the tiles near a bright one (those whose own or a neighbour tile's
+// largest luminance, across the seam and the poles, is above a level that rises to hold at most
+// `budget_pixels`), the luminance and chroma codes; plus the segments' integrals and the
+// sample segment_coefficients reads. Why that is enough: the search only looks at pixels above
+// its segments' T_min, and at rings of up to 6 pixels around them, so when the level stays at or
+// below every T_min (covers()) the sparse map gives exactly the dense map's results. Other
+// layouts get the dense map (luminance_rows).
+class SourceMapBuilder {
+ public:
+  SourceMapBuilder(const Layout& layout, const std::array<double, 3>& weights, bool chroma,
+                   std::size_t budget_pixels = std::size_t{1} << 23);
+  ~SourceMapBuilder();
+  // Rows y0 … y0+n−1, in order.
+  void add_rows(int y0, int n, const float* r, const float* g, const float* b);
+  // The map, once every row was added.
+  LuminanceMap finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+// Whether a map holds every pixel the search (find_sources, cut_sources) reads for these
+// segments and defects: always for a dense map; for a sparse one when every tile it dropped
+// lies at or below the search's smallest region floor.
+bool map_covers_search(const LuminanceMap& map, const std::vector<Segment>& segments,
+                       const DefectReport& defects, const ExtractOptions& options);
 
 // Fills map (resized) from a planar RGB image. Parallel over rows.
 void luminance_map(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
@@ -187,6 +259,9 @@ struct ExtractResult {
   double lights_horizontal_lux = 0;
   // sun : sky horizontal illuminance (the paper's 1:1, 1:5), 0 without a sun
   double sun_sky_ratio = 0;
+  // analyse_sources on a sparse map that does not cover the search (map_covers_search): nothing
+  // else is filled in; the caller needs a dense map.
+  bool map_incomplete = false;
 };
 
 // The whole job on an image in memory: img becomes the cut map when cut is true. map: its

@@ -1,0 +1,262 @@
+// The source search's map without every pixel: SourceMapBuilder and map_covers_search (extract.h).
+#include "probe/sun/extract.h"
+
+#include "sun/extract_internal.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <queue>
+#include <utility>
+
+namespace probe {
+
+using namespace extract_detail;
+
+namespace {
+
+constexpr int T = LuminanceMap::kTile;
+
+}  // namespace
+
+struct SourceMapBuilder::State {
+  const Layout& layout;
+  std::array<double, 3> w;
+  bool chroma;
+  bool dense;           // not lat-long: the whole map, as luminance_rows makes it
+  LuminanceMap map;
+  std::size_t max_slots = 0;
+  int tiles_y = 0;
+  std::vector<float> tile_max;  // every tile's largest luminance, row-major
+  // The pixels of the last two tile rows (luminance, chroma), until their tiles are decided.
+  std::vector<float> band_y[2];
+  std::vector<std::uint8_t> band_chroma[2];
+  // The kept tiles by their need (the largest luminance around them), lowest first.
+  std::priority_queue<std::pair<float, std::int32_t>, std::vector<std::pair<float, std::int32_t>>,
+                      std::greater<std::pair<float, std::int32_t>>>
+      kept;
+  std::vector<std::int32_t> free_slots;
+  std::int32_t slots = 0;
+  std::vector<double> omega, upw, downw;
+
+  State(const Layout& l, const std::array<double, 3>& weights, bool c) : layout(l), w(weights), chroma(c) {}
+
+  // Calls f(tx) for every tile column holding a column of [c0, c1] (wrapped round the seam).
+  template <typename F>
+  void tile_columns(int c0, int c1, F f) const {
+    const int width = map.width;
+    for (int c = c0; c <= c1;) {
+      const int cm = ((c % width) + width) % width;
+      const int tx = cm / T;
+      f(tx);
+      c += std::min((tx + 1) * T, width) - cm;
+    }
+  }
+
+  // Tile row ty's tiles: those near a pixel above the level are kept. Why these neighbours:
+  // a region's ring reaches 6 pixels beyond it (extract_cut.cpp, kRingLayersMax), fewer than
+  // a tile, across the seam and, near a pole, across it to the same rows half way round
+  // (sphere_neighbours). The relation is symmetric, so a tile is kept whenever a tile it
+  // neighbours holds a pixel above the level.
+  void decide(int ty) {
+    const int tx_n = map.tiles_x;
+    const int width = map.width, half = width / 2;
+    auto pole_row = [&](int r) { return r <= 1 || r >= tiles_y - 2; };
+    const std::vector<float>& by = band_y[ty % 2];
+    const std::vector<std::uint8_t>& bc = band_chroma[ty % 2];
+    for (int tx = 0; tx < tx_n; ++tx) {
+      const int a0 = tx * T, a1 = std::min(width, a0 + T);
+      float need = -INFINITY;
+      for (int r = std::max(0, ty - 1); r <= std::min(tiles_y - 1, ty + 1); ++r) {
+        const float* row = tile_max.data() + static_cast<std::size_t>(r) * tx_n;
+        tile_columns(a0 - T, a1 - 1 + T, [&](int c) { need = std::max(need, row[c]); });
+        if (pole_row(ty) && pole_row(r))
+          tile_columns(a0 + half - T, a1 - 1 + half + T, [&](int c) { need = std::max(need, row[c]); });
+      }
+      if (!(need > map.kept_above)) continue;
+      std::int32_t slot;
+      if (!free_slots.empty()) {
+        slot = free_slots.back();
+        free_slots.pop_back();
+      } else {
+        slot = slots++;
+        map.tile_y.resize(static_cast<std::size_t>(slots) * T * T);
+        if (chroma) map.tile_chroma.resize(static_cast<std::size_t>(slots) * 2 * T * T);
+      }
+      const std::size_t tile = static_cast<std::size_t>(ty) * tx_n + tx;
+      map.tile_slot[tile] = slot;
+      const int rows = std::min(T, map.height - ty * T);
+      for (int k = 0; k < rows; ++k) {
+        const std::size_t src = static_cast<std::size_t>(k) * width + a0;
+        const std::size_t dst = static_cast<std::size_t>(slot) * T * T + static_cast<std::size_t>(k) * T;
+        std::copy(by.begin() + src, by.begin() + src + (a1 - a0), map.tile_y.begin() + dst);
+        if (chroma)
+          std::copy(bc.begin() + 2 * src, bc.begin() + 2 * (src + (a1 - a0)), map.tile_chroma.begin() + 2 * dst);
+      }
+      kept.emplace(need, static_cast<std::int32_t>(tile));
+    }
+    // Over the budget: the level rises to the lowest need kept, and every tile at it goes.
+    while (kept.size() > max_slots) {
+      map.kept_above = std::max(map.kept_above, kept.top().first);
+      while (!kept.empty() && !(kept.top().first > map.kept_above)) {
+        const std::int32_t tile = kept.top().second;
+        kept.pop();
+        free_slots.push_back(map.tile_slot[tile]);
+        map.tile_slot[tile] = -1;
+      }
+    }
+  }
+};
+
+SourceMapBuilder::SourceMapBuilder(const Layout& layout, const std::array<double, 3>& weights, bool chroma,
+                                   std::size_t budget_pixels)
+    : s_(std::make_unique<State>(layout, weights, chroma)) {
+  State& s = *s_;
+  s.dense = layout.kind() != LayoutKind::kLatLong;
+  if (s.dense) return;
+  LuminanceMap& m = s.map;
+  m.width = layout.width();
+  m.height = layout.height();
+  m.sparse = true;
+  m.up_units = m.down_units = 0.0;
+  m.seg_sum_l.assign(kSegments, 0.0);
+  m.seg_sum_omega.assign(kSegments, 0.0);
+  m.tiles_x = (m.width + T - 1) / T;
+  s.tiles_y = (m.height + T - 1) / T;
+  m.tile_slot.assign(static_cast<std::size_t>(m.tiles_x) * s.tiles_y, -1);
+  s.tile_max.assign(m.tile_slot.size(), -INFINITY);
+  s.max_slots = std::max<std::size_t>(1, budget_pixels / (T * T));
+  for (int b = 0; b < 2; ++b) {
+    s.band_y[b].assign(static_cast<std::size_t>(T) * m.width, 0.0f);
+    if (chroma) s.band_chroma[b].assign(static_cast<std::size_t>(2) * T * m.width, 0);
+  }
+  // The same segments as luminance_rows (extract_map.cpp, fill_rows).
+  m.column_sector.resize(m.width);
+  for (int i = 0; i < m.width; ++i) m.column_sector[i] = static_cast<std::uint8_t>(kSectors * (i + 0.5) / m.width);
+  m.row_segment.resize(m.height);
+  s.omega.resize(m.width);
+  s.upw.resize(m.width);
+  s.downw.resize(m.width);
+  for (int j = 0; j < m.height; ++j) {
+    layout.row_weights(j, s.omega.data(), nullptr, nullptr);
+    const double el = 90.0 - 180.0 * (j + 0.5) / m.height;
+    m.row_segment[j] = s.omega[0] > 0.0 ? static_cast<std::uint8_t>(segment_index(-180.0, el)) : kMasked;
+  }
+  // segment_coefficients' sample (extract_map.cpp): every stride-th row and column.
+  m.sample_stride = std::max(1, m.width / 2048);
+  m.sample_width = (m.width + m.sample_stride - 1) / m.sample_stride;
+  m.sample_y.assign(static_cast<std::size_t>(m.sample_width) * ((m.height + m.sample_stride - 1) / m.sample_stride), 0.0f);
+}
+
+SourceMapBuilder::~SourceMapBuilder() = default;
+
+void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, const float* b) {
+  State& s = *s_;
+  if (s.dense) {
+    luminance_rows(s.layout, s.w, y0, n, r, g, b, &s.map, s.chroma);
+    return;
+  }
+  LuminanceMap& m = s.map;
+  const int width = m.width;
+  const std::array<double, 3>& w = s.w;
+  // The sums as fill_rows makes them (per strip, then added), so that they are the same bits.
+  double up = 0.0, down = 0.0;
+  std::array<double, kSegments> sum_l{}, sum_omega{};
+  for (int j = y0; j < y0 + n; ++j) {
+    const std::size_t off = static_cast<std::size_t>(j - y0) * width;
+    const int ty = j / T;
+    float* by = s.band_y[ty % 2].data() + static_cast<std::size_t>(j % T) * width;
+    std::uint8_t* bc = s.chroma ? s.band_chroma[ty % 2].data() + static_cast<std::size_t>(2) * (j % T) * width : nullptr;
+    float* tmax = s.tile_max.data() + static_cast<std::size_t>(ty) * m.tiles_x;
+    float* sample = j % m.sample_stride == 0
+                        ? m.sample_y.data() + static_cast<std::size_t>(j / m.sample_stride) * m.sample_width
+                        : nullptr;
+    s.layout.row_weights(j, s.omega.data(), s.upw.data(), s.downw.data());
+    const int band = m.row_segment[j];
+    double row_up = 0.0, row_down = 0.0;
+    for (int i = 0; i < width; ++i) {
+      float yv;
+      const double omega = s.omega[i];
+      if (!(omega > 0.0)) {
+        yv = 0.0f;
+        if (bc) bc[2 * i] = bc[2 * i + 1] = 0;
+      } else {
+        const double l = w[0] * r[off + i] + w[1] * g[off + i] + w[2] * b[off + i];
+        yv = static_cast<float>(l);
+        row_up += l * s.upw[i];
+        row_down += l * s.downw[i];
+        if (band != kMasked) {
+          const int sg = band + m.column_sector[i];
+          const double lp = std::max(0.0, l);
+          sum_l[sg] += lp * omega;
+          sum_omega[sg] += omega;
+        }
+        if (bc) {
+          bc[2 * i] = chroma_code(r[off + i], l);
+          bc[2 * i + 1] = chroma_code(b[off + i], l);
+        }
+      }
+      by[i] = yv;
+      float& t = tmax[i / T];
+      t = std::max(t, yv);
+      if (sample && i % m.sample_stride == 0) sample[i / m.sample_stride] = yv;
+    }
+    up += row_up;
+    down += row_down;
+    if (j % T == T - 1 || j == m.height - 1) {
+      if (ty >= 1) s.decide(ty - 1);
+      if (j == m.height - 1) s.decide(ty);
+    }
+  }
+  m.up_units += up;
+  m.down_units += down;
+  for (int sg = 0; sg < kSegments; ++sg) {
+    m.seg_sum_l[sg] += sum_l[sg];
+    m.seg_sum_omega[sg] += sum_omega[sg];
+  }
+}
+
+LuminanceMap SourceMapBuilder::finish() { return std::move(s_->map); }
+
+bool map_covers_search(const LuminanceMap& map, const std::vector<Segment>& segments, const DefectReport& defects,
+                       const ExtractOptions& o) {
+  if (!map.sparse || map.kept_above == -INFINITY) return true;
+  const float level = map.kept_above;  // every pixel of a tile not kept is at most this
+  // find_sources' peaks (extract_sources.cpp): above a segment's T_peak, or at the plateau in
+  // the hemispheres searched; a region grown from a peak of segment s takes the pixels above
+  // s's T_min (a plateau's region: also above 1/1.5 of the plateau level).
+  const float plateau = plateau_level_units(defects);
+  std::array<float, kSegments> peak_units{}, floor_units{};
+  std::array<bool, kSegments> plateau_peaks{};
+  for (int s = 0; s < kSegments; ++s) {
+    const Segment& g = segments[s];
+    peak_units[s] = g.searched && g.solid_angle_sr > 0.0 ? static_cast<float>(g.peak_threshold_nits / o.nits_per_unit)
+                                                          : INFINITY;
+    plateau_peaks[s] = std::isfinite(plateau) && (s < kSegments / 2 || o.lower_hemisphere);
+    floor_units[s] = static_cast<float>(g.min_nits / o.nits_per_unit);
+    // A peak could lie in a tile not kept: the peaks themselves are unknown.
+    if (level > peak_units[s] || (plateau_peaks[s] && level >= plateau)) return false;
+  }
+  // Every peak is in a kept tile. The regions are whole when no segment holding a peak has
+  // its floor below the level (a segment without a peak has no region, whatever its floor).
+  constexpr int T = LuminanceMap::kTile;
+  for (std::size_t t = 0; t < map.tile_slot.size(); ++t) {
+    if (map.tile_slot[t] < 0) continue;
+    const int i0 = static_cast<int>(t % map.tiles_x) * T, j0 = static_cast<int>(t / map.tiles_x) * T;
+    for (int j = j0; j < std::min(map.height, j0 + T); ++j)
+      for (int i = i0; i < std::min(map.width, i0 + T); ++i) {
+        const std::int64_t p = static_cast<std::int64_t>(j) * map.width + i;
+        const int s = map.segment(p);
+        if (s == kMasked) continue;
+        const float y = map.lum(p);
+        const bool at_plateau = plateau_peaks[s] && y >= plateau;
+        if (!(y > peak_units[s] || at_plateau)) continue;
+        const float floor = at_plateau ? std::min(floor_units[s], plateau / 1.5f) : floor_units[s];
+        if (level > floor) return false;
+      }
+  }
+  return true;
+}
+
+}  // namespace probe
