@@ -29,8 +29,6 @@ void LogHistogram::add(long b, double l, double omega) {
     return;
   }
   weight_[b] += omega;
-  first_ = std::min(first_, b);
-  last_ = std::max(last_, b);
   lo_[b] = std::min(lo_[b], l);
   hi_[b] = std::max(hi_[b], l);
 }
@@ -58,26 +56,12 @@ double LogHistogram::percentile(double p, double total) const {
 }
 
 void LogHistogram::merge(const LogHistogram& o) {
-  // Why only the used bins: the others hold 0, 1e300 and 0, which change nothing here.
-  for (long b = o.first_; b <= o.last_; ++b) {
+  for (std::size_t b = 0; b < weight_.size(); ++b) {
     weight_[b] += o.weight_[b];
     lo_[b] = std::min(lo_[b], o.lo_[b]);
     hi_[b] = std::max(hi_[b], o.hi_[b]);
   }
-  first_ = std::min(first_, o.first_);
-  last_ = std::max(last_, o.last_);
   zero_weight_ += o.zero_weight_;
-}
-
-void LogHistogram::clear() {
-  for (long b = first_; b <= last_; ++b) {
-    weight_[b] = 0.0;
-    lo_[b] = 1e300;
-    hi_[b] = 0.0;
-  }
-  first_ = kNoBin;
-  last_ = -1;
-  zero_weight_ = 0.0;
 }
 
 double LogHistogram::total_weight() const {

@@ -91,18 +91,19 @@ Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const
   if (!o.no_sources)
     builder.emplace(layout, weights, /*chroma=*/true,
                     from_stdin ? std::numeric_limits<std::size_t>::max() : kSourceMapBudgetPixels);
-  // The analysis and the map share the cores: with the map, each takes one side of a strip.
-  analysis.set_threads(builder ? 1 : o.threads);
+  // The analysis's parts and the map share the cores (each keeps its sums in pixel order).
+  analysis.set_threads(o.threads);
   stream_probe(&p, [&](int y0, int n, const float* r, const float* g, const float* b) {
     if (!builder) {
       analysis.add_rows(y0, n, r, g, b);
       return;
     }
-    const int team = run_team(o.threads, 2, [&](int t) {
-      if (t == 0) analysis.add_rows(y0, n, r, g, b);
-      else builder->add_rows(y0, n, r, g, b);
+    parallel_for(RangeAnalysis::kParts + 1, 1, o.threads, [&](int t0, int t1) {
+      for (int t = t0; t < t1; ++t) {
+        if (t < RangeAnalysis::kParts) analysis.add_rows_part(t, y0, n, r, g, b);
+        else builder->add_rows(y0, n, r, g, b);
+      }
     });
-    if (team < 2) builder->add_rows(y0, n, r, g, b);
   });
   settle_nits(&p, o.probe, analysis.horizontal_units(), diag);
   const NitsChoice& nits = p.nits;

@@ -73,13 +73,14 @@ SunExtractResult run_sun_extract(const SunExtractJob& job, const Diagnostics& di
   // Lat-long: only the tiles around bright pixels (SourceMapBuilder); when they fall short
   // the extraction makes the whole map from the image.
   SourceMapBuilder builder(*p.layout, p.weights, /*chroma=*/false);
-  analysis.set_threads(1);  // the map takes the other core
   read_probe(&p, [&](int y0, int n, const float* rr, const float* g, const float* b) {
-    const int team = run_team(job.extract.threads, 2, [&](int t) {
-      if (t == 0) analysis.add_rows(y0, n, rr, g, b);
-      else builder.add_rows(y0, n, rr, g, b);
+    // The defects (the only part without statistics) on one thread, the map on another.
+    parallel_for(2, 1, job.extract.threads, [&](int t0, int t1) {
+      for (int t = t0; t < t1; ++t) {
+        if (t == 0) analysis.add_rows_part(1, y0, n, rr, g, b);
+        else builder.add_rows(y0, n, rr, g, b);
+      }
     });
-    if (team < 2) builder.add_rows(y0, n, rr, g, b);
   });
   const LuminanceMap map = builder.finish();
   report_census(p.path, p.stream->census(), p.image.meta, diag);

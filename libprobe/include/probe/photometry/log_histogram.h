@@ -17,8 +17,6 @@ class LogHistogram {
   void add(long bin, double l, double omega);
   void add(double l, double omega) { add(bin(l), l, omega); }
   void merge(const LogHistogram& other);
-  // Back to empty (costs the bins that were used, not the whole table).
-  void clear();
   // The value below which fraction p/100 of `total` weight lies (total: the weight added,
   // zeros included).
   double percentile(double p, double total) const;
@@ -27,8 +25,6 @@ class LogHistogram {
  private:
   std::vector<double> weight_, lo_, hi_;
   double zero_weight_ = 0;
-  static constexpr long kNoBin = 1L << 30;
-  long first_ = kNoBin, last_ = -1;  // the bins used are within [first_, last_]
 };
 
 }  // namespace probe

@@ -58,15 +58,17 @@ class RangeAnalysis {
   // the probe needs), without the luminance statistics' histograms — a third of the pass.
   RangeAnalysis(const Layout& layout, const std::array<double, 3>& weights, int plateau_pixels = 4,
                 bool half_source = false, bool statistics = true);
-  // Rows y0 … y0+n−1, in order. The rows are shared out among `threads` (set_threads) in
-  // groups of kGroupRows aligned to absolute rows; each group's sums are kept apart and added
-  // in row order, so the results do not depend on the thread count.
+  // Rows y0 … y0+n−1, in order.
   void add_rows(int y0, int n, const float* r, const float* g, const float* b);
-  // Threads for add_rows (0: one per core, 1: the calling thread only; the default).
+  // The pass in kParts independent parts: 0 the luminance statistics, 1 the illuminance
+  // integrals and the defects. Each keeps its own sums in pixel order, so the parts of a strip
+  // may run on different threads at once and the results stay the same bits as one thread's.
+  // add_rows runs them all, on up to set_threads() threads (default 1).
+  static constexpr int kParts = 2;
+  void add_rows_part(int part, int y0, int n, const float* r, const float* g, const float* b);
   void set_threads(int threads) { threads_ = threads; }
-  static constexpr int kGroupRows = 32;
   // Horizontal illuminance of the upper hemisphere in pixel units (for --calibrate-lux).
-  double horizontal_units() const { return all_.up; }
+  double horizontal_units() const { return up_; }
   RangeResult finish(double nits_per_unit) const;
 
  private:
@@ -77,20 +79,7 @@ class RangeAnalysis {
     void merge(const Region& other);
     LuminanceStats stats(double k) const;
   };
-  // What some rows add: the whole pass is the merge of its row groups' parts, in row order.
-  struct Part {
-    Region sky, ground;  // upper and lower hemisphere; the whole map is their merge
-    double up = 0, down = 0;
-    DefectReport d;
-    // Exact largest-channel values near the running maximum, with their counts (a few entries:
-    // everything below one half-float step of the maximum is pruned).
-    std::map<float, std::uint64_t> near_max;
-    float near_floor = 0.0f;  // max_channel − one half-float step
-    bool peak_neutral = false;
-    void note_channel_max(float m, bool is_neutral);
-    void merge(const Part& later);  // `later` holds rows after this part's
-  };
-  void add_group(int j0, int j1, int y0, const float* r, const float* g, const float* b, Part* part) const;
+  void note_channel_max(float m, bool is_neutral);
 
   const Layout& layout_;
   std::array<double, 3> w_;
@@ -98,8 +87,14 @@ class RangeAnalysis {
   bool half_source_;
   bool statistics_;
   int threads_ = 1;
-  Part all_;
-  std::vector<Part> parts_;  // per row group of a strip, reused
+  Region sky_, ground_;  // upper and lower hemisphere; the whole map is their merge
+  double up_ = 0, down_ = 0;
+  DefectReport d_;
+  // Exact largest-channel values near the running maximum, with their counts (a few entries:
+  // everything below one half-float step of the maximum is pruned).
+  std::map<float, std::uint64_t> near_max_;
+  float near_floor_ = 0.0f;  // max_channel − one half-float step
+  bool peak_neutral_ = false;
 };
 
 // The half-float step (one unit in the last place) at magnitude v: 2^(floor(log2 v) − 10).
