@@ -29,9 +29,12 @@ struct SourceMapBuilder::State {
   std::size_t max_slots = 0;
   int tiles_y = 0;
   std::vector<float> tile_max;  // every tile's largest luminance, row-major
-  // The pixels of the last two tile rows (luminance, chroma), until their tiles are decided.
+  // The pixels of the last two tile rows until their tiles are decided: luminance as stored,
+  // and for the chroma codes (made only for the tiles kept: they were a quarter of the pass)
+  // the luminance in double, R and B.
   std::vector<float> band_y[2];
-  std::vector<std::uint8_t> band_chroma[2];
+  std::vector<double> band_l[2];
+  std::vector<float> band_r[2], band_b[2];
   // The kept tiles by their need (the largest luminance around them), lowest first.
   std::priority_queue<std::pair<float, std::int32_t>, std::vector<std::pair<float, std::int32_t>>,
                       std::greater<std::pair<float, std::int32_t>>>
@@ -64,7 +67,8 @@ struct SourceMapBuilder::State {
     const int width = map.width, half = width / 2;
     auto pole_row = [&](int r) { return r <= 1 || r >= tiles_y - 2; };
     const std::vector<float>& by = band_y[ty % 2];
-    const std::vector<std::uint8_t>& bc = band_chroma[ty % 2];
+    const std::vector<double>& bl = band_l[ty % 2];
+    const std::vector<float>&br = band_r[ty % 2], &bb = band_b[ty % 2];
     for (int tx = 0; tx < tx_n; ++tx) {
       const int a0 = tx * T, a1 = std::min(width, a0 + T);
       float need = -INFINITY;
@@ -92,7 +96,11 @@ struct SourceMapBuilder::State {
         const std::size_t dst = static_cast<std::size_t>(slot) * T * T + static_cast<std::size_t>(k) * T;
         std::copy(by.begin() + src, by.begin() + src + (a1 - a0), map.tile_y.begin() + dst);
         if (chroma)
-          std::copy(bc.begin() + 2 * src, bc.begin() + 2 * (src + (a1 - a0)), map.tile_chroma.begin() + 2 * dst);
+          for (int i = 0; i < a1 - a0; ++i) {
+            // As luminance_rows makes them (extract_map.cpp), from the same numbers.
+            map.tile_chroma[2 * (dst + i)] = chroma_code(br[src + i], bl[src + i]);
+            map.tile_chroma[2 * (dst + i) + 1] = chroma_code(bb[src + i], bl[src + i]);
+          }
       }
       kept.emplace(need, static_cast<std::int32_t>(tile));
     }
@@ -128,8 +136,13 @@ SourceMapBuilder::SourceMapBuilder(const Layout& layout, const std::array<double
   s.tile_max.assign(m.tile_slot.size(), -INFINITY);
   s.max_slots = std::max<std::size_t>(1, budget_pixels / (T * T));
   for (int b = 0; b < 2; ++b) {
-    s.band_y[b].assign(static_cast<std::size_t>(T) * m.width, 0.0f);
-    if (chroma) s.band_chroma[b].assign(static_cast<std::size_t>(2) * T * m.width, 0);
+    const std::size_t n = static_cast<std::size_t>(T) * m.width;
+    s.band_y[b].assign(n, 0.0f);
+    if (chroma) {
+      s.band_l[b].assign(n, 0.0);
+      s.band_r[b].assign(n, 0.0f);
+      s.band_b[b].assign(n, 0.0f);
+    }
   }
   // The same segments as luminance_rows (extract_map.cpp, fill_rows).
   m.column_sector.resize(m.width);
@@ -166,8 +179,13 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
   for (int j = y0; j < y0 + n; ++j) {
     const std::size_t off = static_cast<std::size_t>(j - y0) * width;
     const int ty = j / T;
-    float* by = s.band_y[ty % 2].data() + static_cast<std::size_t>(j % T) * width;
-    std::uint8_t* bc = s.chroma ? s.band_chroma[ty % 2].data() + static_cast<std::size_t>(2) * (j % T) * width : nullptr;
+    const std::size_t band_off = static_cast<std::size_t>(j % T) * width;
+    float* by = s.band_y[ty % 2].data() + band_off;
+    double* bl = s.chroma ? s.band_l[ty % 2].data() + band_off : nullptr;
+    if (s.chroma) {
+      std::copy(r + off, r + off + width, s.band_r[ty % 2].data() + band_off);
+      std::copy(b + off, b + off + width, s.band_b[ty % 2].data() + band_off);
+    }
     float* tmax = s.tile_max.data() + static_cast<std::size_t>(ty) * m.tiles_x;
     float* sample = j % m.sample_stride == 0
                         ? m.sample_y.data() + static_cast<std::size_t>(j / m.sample_stride) * m.sample_width
@@ -178,11 +196,12 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
     for (int i = 0; i < width; ++i) {
       float yv;
       const double omega = s.omega[i];
+      // luminance_rows codes every pixel's chroma, masked or not, from this l.
+      const double l = w[0] * r[off + i] + w[1] * g[off + i] + w[2] * b[off + i];
+      if (bl) bl[i] = l;
       if (!(omega > 0.0)) {
         yv = 0.0f;
-        if (bc) bc[2 * i] = bc[2 * i + 1] = 0;
       } else {
-        const double l = w[0] * r[off + i] + w[1] * g[off + i] + w[2] * b[off + i];
         yv = static_cast<float>(l);
         row_up += l * s.upw[i];
         row_down += l * s.downw[i];
@@ -191,10 +210,6 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
           const double lp = std::max(0.0, l);
           sum_l[sg] += lp * omega;
           sum_omega[sg] += omega;
-        }
-        if (bc) {
-          bc[2 * i] = chroma_code(r[off + i], l);
-          bc[2 * i + 1] = chroma_code(b[off + i], l);
         }
       }
       by[i] = yv;
