@@ -135,6 +135,11 @@ SourceMapBuilder::SourceMapBuilder(const Layout& layout, const std::array<double
   m.tile_slot.assign(static_cast<std::size_t>(m.tiles_x) * s.tiles_y, -1);
   s.tile_max.assign(m.tile_slot.size(), -INFINITY);
   s.max_slots = std::max<std::size_t>(1, budget_pixels / (T * T));
+  // Why reserve: grown by doubling, the slots' storage would peak at three times the budget
+  // while it moves. At most the budget plus one tile row is held at once.
+  const std::size_t most = std::min(m.tile_slot.size(), s.max_slots + m.tiles_x);
+  m.tile_y.reserve(most * T * T);
+  if (chroma) m.tile_chroma.reserve(most * 2 * T * T);
   for (int b = 0; b < 2; ++b) {
     const std::size_t n = static_cast<std::size_t>(T) * m.width;
     s.band_y[b].assign(n, 0.0f);
