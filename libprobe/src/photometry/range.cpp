@@ -1,5 +1,7 @@
 #include "probe/photometry/range.h"
 
+#include "core/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -73,19 +75,40 @@ void RangeAnalysis::note_channel_max(float m, bool is_neutral) {
 }
 
 void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, const float* b) {
+  const int parts = statistics_ ? kParts : 1;
+  const int first = statistics_ ? 0 : 1;
+  if (threads_ == 1 || parts == 1) {
+    for (int t = first; t < kParts; ++t) add_rows_part(t, y0, n, r, g, b);
+    return;
+  }
+  parallel_for(parts, 1, threads_, [&](int t0, int t1) {
+    for (int t = t0; t < t1; ++t) add_rows_part(first + t, y0, n, r, g, b);
+  });
+}
+
+void RangeAnalysis::add_rows_part(int part, int y0, int n, const float* r, const float* g, const float* b) {
   const int w = layout_.width();
   std::vector<double> omega(w), up(w), down(w);
+  if (part == 0 && !statistics_) return;
   for (int k = 0; k < n; ++k) {
     const int j = y0 + k;
     layout_.row_weights(j, omega.data(), up.data(), down.data());
     const std::size_t o = static_cast<std::size_t>(k) * w;
+    if (part == 0) {
+      for (int i = 0; i < w; ++i) {
+        if (omega[i] <= 0.0) continue;
+        const double l = w_[0] * r[o + i] + w_[1] * g[o + i] + w_[2] * b[o + i];
+        const bool sky = up[i] > down[i];  // same rule as PhotometryPass
+        // Each pixel goes to one region; the whole map is their merge (finish), half the work.
+        (sky ? sky_ : ground_).add(sky_.hist.bin(l), l, omega[i]);
+      }
+      continue;
+    }
     for (int i = 0; i < w; ++i) {
       if (omega[i] <= 0.0) continue;
       const float cr = r[o + i], cg = g[o + i], cb = b[o + i];
       const double l = w_[0] * cr + w_[1] * cg + w_[2] * cb;
-      const bool sky = up[i] > down[i];  // same rule as PhotometryPass
-      // Each pixel goes to one region; the whole map is their merge (finish), half the work.
-      if (statistics_) (sky ? sky_ : ground_).add(sky_.hist.bin(l), l, omega[i]);
+      const bool sky = up[i] > down[i];
       up_ += l * up[i];
       down_ += l * down[i];
       const float m = std::max(cr, std::max(cg, cb));

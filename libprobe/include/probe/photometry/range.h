@@ -60,6 +60,13 @@ class RangeAnalysis {
                 bool half_source = false, bool statistics = true);
   // Rows y0 … y0+n−1, in order.
   void add_rows(int y0, int n, const float* r, const float* g, const float* b);
+  // The pass in kParts independent parts: 0 the luminance statistics, 1 the illuminance
+  // integrals and the defects. Each keeps its own sums in pixel order, so the parts of a strip
+  // may run on different threads at once and the results stay the same bits as one thread's.
+  // add_rows runs them all, on up to set_threads() threads (default 1).
+  static constexpr int kParts = 2;
+  void add_rows_part(int part, int y0, int n, const float* r, const float* g, const float* b);
+  void set_threads(int threads) { threads_ = threads; }
   // Horizontal illuminance of the upper hemisphere in pixel units (for --calibrate-lux).
   double horizontal_units() const { return up_; }
   RangeResult finish(double nits_per_unit) const;
@@ -79,6 +86,7 @@ class RangeAnalysis {
   int plateau_pixels_;
   bool half_source_;
   bool statistics_;
+  int threads_ = 1;
   Region sky_, ground_;  // upper and lower hemisphere; the whole map is their merge
   double up_ = 0, down_ = 0;
   DefectReport d_;
