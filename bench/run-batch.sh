@@ -9,7 +9,7 @@
 # under-exposed, a skyline or foliage, and the EXR compression or .hdr, all cycling), in
 # $BENCH_DIR/batch-WIDTH/probes (made once, kept).
 #
-# Timed, each over the whole library with make -jJOBS, best of 3 (the outputs removed between
+# Timed, each over the whole library with make -jJOBS, best of $RUNS (3; the outputs removed between
 # runs so that make does all the work):
 #   bare      bench/probe_pass on each file: open, decode, one streaming photometry pass (the
 #             least a tool that reads the file can do), one process per file as make runs them;
@@ -64,13 +64,14 @@ $dir/bare/%.txt: $dir/probes/%
 	$build/bench/probe_pass \$< > \$@
 EOF
 
-# Wall and CPU seconds of one run of make (after removing what it makes), best of 3 by wall.
+# Wall and CPU seconds of one run of make (after removing what it makes), best of $RUNS (default
+# 3) by wall.
 timed() {
   out=$1
   shift
   best_w=999999
   best_c=0
-  for _ in 1 2 3; do
+  for _ in $(seq "${RUNS:-3}"); do
     rm -rf "$out"
     cat "$dir"/probes/* > /dev/null  # warm cache
     /usr/bin/time -f '%e %U %S' -o "$dir/t" "$@" > /dev/null 2> "$dir/log" || {

@@ -10,6 +10,7 @@
 #include "probe/sun/extract.h"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <ostream>
@@ -85,12 +86,14 @@ Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const
   // The sun : sky ratio needs the sources: SourceMapBuilder keeps, of a lat-long probe, only
   // the tiles around its bright pixels (other layouts: a luminance map of the whole probe, one
   // float and three bytes per pixel); --no-sources keeps probe-range a pass of a few strips.
-  // Why no budget from stdin: it cannot be read again if the kept tiles fall short.
-  const bool from_stdin = path == "-";
+  // Why no budget from stdin, a pipe or a device: it cannot be read again if the kept tiles
+  // fall short (only a regular file can).
+  std::error_code ec;
+  const bool once_only = path == "-" || !std::filesystem::is_regular_file(path, ec);
   std::optional<SourceMapBuilder> builder;
   if (!o.no_sources)
     builder.emplace(layout, weights, /*chroma=*/true,
-                    from_stdin ? std::numeric_limits<std::size_t>::max() : kSourceMapBudgetPixels);
+                    once_only ? std::numeric_limits<std::size_t>::max() : kSourceMapBudgetPixels);
   // The analysis's parts and the map share the cores (each keeps its sums in pixel order).
   analysis.set_threads(o.threads);
   stream_probe(&p, [&](int y0, int n, const float* r, const float* g, const float* b) {

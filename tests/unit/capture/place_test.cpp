@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
 
@@ -225,15 +225,22 @@ TEST(Gazetteer, OtherScriptsAndAccents) {
   EXPECT_FALSE(shipped().find("zurich").empty());
 }
 
-TEST(Gazetteer, LoadsFastAndWhole) {
-  const auto t0 = std::chrono::steady_clock::now();
+TEST(Gazetteer, LoadsWholeAndNotQuadratically) {
+  // Why the thread's CPU time and not the wall clock: other jobs on the machine (make -j, CI
+  // beside a build) stretch the wall time, not the work done.
+  auto cpu_ms = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+  };
+  const double t0 = cpu_ms();
   const Gazetteer g(kGazetteer);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms = cpu_ms() - t0;
   // GeoNames cities15000 had 34,006 places when the table was built; 30,000 guards truncation.
   EXPECT_GT(g.size(), 30000u);
-  // Measured 70 ms of CPU; 1 s only catches an accidentally quadratic load on a busy machine.
-  EXPECT_LT(ms, 1000.0);
-  RecordProperty("load_ms", std::to_string(ms));
+  // Measured 70 ms of CPU (~5x that under ASan); 2 s only catches an accidentally quadratic load.
+  EXPECT_LT(ms, 2000.0);
+  RecordProperty("load_cpu_ms", std::to_string(ms));
 }
 
 TEST(ResolvePlace, Rules) {
