@@ -10,7 +10,14 @@
 #                $PROBES_DIR (default /work/shared/probes). Each through probe-sun-extract.
 #   SPPS         "16 64 256"    THREADS 2    NOISE_SCENES "sky"    MEMORY_WIDTH 16384 (0: skip)
 #   NOISE_REF_SPP  spp of the sun-in-map reference (default: the scene's reference spp)
-#   STEPS        "check refs time noise memory" (any subset, in this order)
+#   STEPS        "check refs sweep time noise memory" (any subset, in this order; sweep is not in
+#                the default)
+#   MI_BEST_sky, MI_BEST_roo   mitsuba_scene.py render options of "Mitsuba at its best" for the
+#                scene (e.g. "--sun-weight 3", "--separate 0.25"): the time step also times it
+#                and sets ours against it at equal time. Chosen by the sweep step:
+#   MI_SWEEP     ";"-separated option sets the sweep renders each scene with, at SWEEP_SPP (64)
+#                spp, once each (second render in the process): RMSE against Mitsuba's
+#                reference, and RMSE x sqrt(render s), the figure of merit to choose by
 set -eu
 build=${1:-build}
 venv=${2:-build-bench/venv}
@@ -34,6 +41,8 @@ export DRJIT_LIBLLVM_PATH=${DRJIT_LIBLLVM_PATH:-/usr/lib/x86_64-linux-gnu/libLLV
 [ -x "$render" ] || { echo "run-render.sh: no $render (build probe-render-sphere)" >&2; exit 66; }
 [ -x "$py" ] || { echo "run-render.sh: no $py (run bench/render/setup-mitsuba.sh)" >&2; exit 66; }
 has() { case " $steps " in *" $1 "*) return 0 ;; esac; return 1; }
+sweep=${MI_SWEEP:-"--sun-weight 1;--sun-weight 2;--sun-weight 4;--sun-weight 8;--separate 0.25;--separate 0.5;--separate 0.75"}
+sweep_spp=${SWEEP_SPP:-64}
 log() { echo "$*" >&2; }
 
 # Scenes: NAME -> $dir/NAME_cut.exr + NAME_lights.json (probe + one directional light) and
@@ -86,6 +95,26 @@ if has refs; then
   echo
 fi
 
+if has sweep; then
+  echo "## Mitsuba's emitter sampling: sweep at $sweep_spp spp (load at start: $(uptime | sed 's/.*load average: //'))"
+  echo
+  echo "Render s: the second mi.render in the process (kernels in memory). RMSE against Mitsuba's reference (default configuration). FOM = RMSE x sqrt(render s)."
+  echo
+  echo "| scene | options | render s | RMSE | rel | FOM |"
+  echo "|---|---|---|---|---|---|"
+  for sc in $scenes; do
+    s=${sc%%:*} n=${sc#*:}
+    rm="$dir/ref_mi_${s}_$n.exr"
+    echo "$sweep" | tr ';' '\n' | while read -r opts; do
+      j=$("$py" "$ms" render "$dir/${s}_cut.exr" --lights "$dir/${s}_lights.json" --spp "$sweep_spp" --seed 1 --threads "$threads" --repeat 2 $opts -o "$dir/sweep.exr")
+      r1=$(jget "$j" "d['render_s'][1]")
+      set -- $(rmse "$dir/sweep.exr" "$rm")
+      echo "| $s | $opts | $r1 | $1 | $2 | $(awk -v e="$1" -v t="$r1" 'BEGIN{printf "%.4g", e * sqrt(t)}') |"
+    done
+  done
+  echo
+fi
+
 if has time; then
   echo "## Wall time and RMSE, $threads threads (load at start: $(uptime | sed 's/.*load average: //'))"
   echo
@@ -128,15 +157,35 @@ if has time; then
       eval "ow=\$ours_w_$spp oe=\$ours_e_$spp"
       eq=$(awk -v e="$oe" -v t="$ow" -v tm="$mw1" 'BEGIN{printf "%.4g", e * sqrt(t / tm)}')
       q=$(awk -v a="$eq" -v b="$e" 'BEGIN{printf "%.3f", a / b}')
-      eqlines="${eqlines:-}| $s | $spp | $mw1 | $eq | $e | $q |
+      eqlines="${eqlines:-}| $s | default | $spp | $mw1 | $eq | $e | $q |
 "
+      eval "best=\${MI_BEST_$s:-}"
+      if [ -n "$best" ]; then
+        bw=999999 br1=999999 bm=0
+        for _ in 1 2 3; do
+          set -- $(timed "$py" "$ms" render "$dir/${s}_cut.exr" --lights "$dir/${s}_lights.json" --spp "$spp" --seed 1 --threads "$threads" --repeat 2 $best -o "$dir/mibest_${s}_$spp.exr")
+          w=$1 m=$2 j=$(tail -n 1 "$dir/t.out")
+          r1=$(jget "$j" "d['render_s'][1]")
+          if awk -v a="$w" -v b="$bw" 'BEGIN{exit !(a < b)}'; then bw=$w bm=$m; fi
+          br1=$(awk -v a="$r1" -v b="$br1" 'BEGIN{print (a < b) ? a : b}')
+        done
+        bw1=$(awk -v a="$bw" -v b="$br1" 'BEGIN{printf "%.3f", a - b}')
+        set -- $(rmse "$dir/mibest_${s}_$spp.exr" "$rm"); e=$1 rel=$2
+        x=$(rmse "$dir/mibest_${s}_$spp.exr" "$ro" | cut -d' ' -f1)
+        fom=$(awk -v e="$e" -v t="$bw1" 'BEGIN{printf "%.4g", e * sqrt(t)}')
+        echo "| $s | Mitsuba best ($best) | $spp | $bw1 | - / $br1 | $bm | $e | $rel | $x | $fom |"
+        eq=$(awk -v e="$oe" -v t="$ow" -v tm="$bw1" 'BEGIN{printf "%.4g", e * sqrt(t / tm)}')
+        q=$(awk -v a="$eq" -v b="$e" 'BEGIN{printf "%.3f", a / b}')
+        eqlines="${eqlines:-}| $s | best ($best) | $spp | $bw1 | $eq | $e | $q |
+"
+      fi
     done
   done
   echo
   echo "Equal wall time: ours' RMSE scaled to Mitsuba's process wall time (RMSE ~ 1/sqrt(t))."
   echo
-  echo "| scene | Mitsuba spp | Mitsuba wall s | ours RMSE at that time | Mitsuba RMSE | ours / Mitsuba |"
-  echo "|---|---|---|---|---|---|"
+  echo "| scene | Mitsuba configuration | Mitsuba spp | Mitsuba wall s | ours RMSE at that time | Mitsuba RMSE | ours / Mitsuba |"
+  echo "|---|---|---|---|---|---|---|"
   printf '%s' "${eqlines:-}"
   echo
   log "load at end: $(uptime)"

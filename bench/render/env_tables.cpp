@@ -1,7 +1,7 @@
 // Benchmark helper (not a test): the memory of the environment sampling tables of a
 // lat-long probe against its float RGB image. Reads the probe, builds the EnvSampler the
 // renderer builds, and prints the tables' bytes (EnvSampler::memory_bytes), the same from the
-// data structure's counts (w·h floats + 2 (h + 1) doubles, env_sampling.h), the float image's
+// data structure's counts (EnvSampler::table_bytes: 8 bytes a pixel + 24 a row, env_sampling.h), the float image's
 // bytes (3 w h floats) and the process's resident set before and after building the tables.
 #include "probe/render/env_sampling.h"
 #include "probe/core/error.h"
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     const long after = rss_kb("VmRSS");
     const double w = img.width(), h = img.height();
     const double image = 3.0 * w * h * sizeof(float);
-    const double counted = w * h * sizeof(float) + 2 * (h + 1) * sizeof(double);
+    const double counted = static_cast<double>(probe::EnvSampler::table_bytes(img.width(), img.height(), 0));
     std::printf("probe\t%dx%d\nimage_bytes\t%.0f\ntables_bytes\t%zu\ntables_counted_bytes\t%.0f\n"
                 "tables_over_image\t%.4f\nrss_before_kB\t%ld\nrss_after_kB\t%ld\nrss_growth_bytes\t%.0f\n"
                 "peak_rss_kB\t%ld\nbuild_s\t%.3f\n",

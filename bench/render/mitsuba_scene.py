@@ -15,6 +15,7 @@ The scene is built from the same parameters as probe-render-sphere (render.h / r
 
   mitsuba_scene.py render ENV.exr [--lights L.json] --spp N -o OUT.exr [--threads 2] [--seed S]
       [--passes K] [--repeat R] [--max-depth 5] [camera, albedo options as probe-render-sphere's]
+      [--sun-weight W] [--env-weight W] [--emitters all|lights|env] [--separate F]
       prints one JSON line: load_s, render_s (each repeat; the first includes JIT compilation),
       write_s, versions.
   mitsuba_scene.py check-envmap [--width 64 --height 32]   checks the envmap frame.
@@ -62,11 +63,16 @@ def compose(a, b):
     return a @ b if hasattr(a, "__matmul__") else a * b
 
 
-def env_dict(path):
+def env_dict(path, weight=None):
     """Mitsuba's envmap puts our map's centre column along +Z (measured by check-envmap: our
-    column i came out of Mitsuba's column i + W/2): a half turn about +Y brings it to -Z."""
-    return {"type": "envmap", "filename": path, "scale": 1.0,
-            "to_world": mi.ScalarTransform4f.rotate([0, 1, 0], 180)}
+    column i came out of Mitsuba's column i + W/2): a half turn about +Y brings it to -Z.
+    weight: the emitter's sampling_weight (Mitsuba >= 3.5: the probability with which its
+    path integrator picks an emitter for NEE is proportional to it; default 1)."""
+    d = {"type": "envmap", "filename": path, "scale": 1.0,
+         "to_world": mi.ScalarTransform4f.rotate([0, 1, 0], 180)}
+    if weight is not None:
+        d["sampling_weight"] = weight
+    return d
 
 
 def scene_dict(a):
@@ -102,8 +108,9 @@ def scene_dict(a):
             "radius": 1.0,
             "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [a.albedo] * 3}},
         },
-        "env": env_dict(a.env),
     }
+    if getattr(a, "emitters", "all") != "lights":
+        scene["env"] = env_dict(a.env, getattr(a, "env_weight", None))
     if not a.no_ground:
         # The infinite plane y = 0 as a rectangle of half-size 1e5 (rays missing it fall within
         # 2.6e-5 rad of the horizon as seen from the camera): rotate its +z normal to +y.
@@ -112,32 +119,49 @@ def scene_dict(a):
             "to_world": compose(mi.ScalarTransform4f.rotate([1, 0, 0], -90), mi.ScalarTransform4f.scale([1e5, 1e5, 1])),
             "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [a.ground_albedo] * 3}},
         }
-    for k, (d, e) in enumerate(read_lights(a.lights)):
+    for k, (d, e) in enumerate(read_lights(a.lights) if getattr(a, "emitters", "all") != "env" else []):
         scene[f"light{k}"] = {
             "type": "directional",
             "direction": [-c for c in d],
             "irradiance": {"type": "rgb", "value": list(e)},
         }
+        if getattr(a, "sun_weight", None) is not None:
+            scene[f"light{k}"]["sampling_weight"] = a.sun_weight
     return scene
 
 
 def cmd_render(a):
     dr.set_thread_count(a.threads)
     t0 = time.perf_counter()
-    scene = mi.load_dict(scene_dict(a))
+    if a.separate:
+        # The lights and the map as two scenes, each rendered with its own spp, summed (light
+        # transport is linear in the emitters): every NEE sample of each goes to its one emitter.
+        spp_l = max(1, min(a.spp - 1, round(a.separate * a.spp)))
+        spp_e = a.spp - spp_l
+        parts = []
+        for em, n in (("lights", spp_l), ("env", spp_e)):
+            a.emitters = em
+            parts.append((mi.load_dict(scene_dict(a)), n))
+        a.emitters = "all"
+    else:
+        parts = [(mi.load_dict(scene_dict(a)), a.spp)]
+    scene = parts[0][0]
     t1 = time.perf_counter()
     times = []
     img = None
     for r in range(a.repeat):
         t2 = time.perf_counter()
         acc = None
-        per = a.spp // a.passes
-        for p in range(a.passes):
-            im = mi.render(scene, spp=per, seed=a.seed + 7919 * p + 104729 * r)
-            dr.eval(im)
-            acc = im if acc is None else acc + im
-        if a.passes > 1:
-            acc = acc / a.passes
+        for q, (sc, n) in enumerate(parts):
+            part = None
+            passes = a.passes if n % a.passes == 0 else 1
+            for p in range(passes):
+                im = mi.render(sc, spp=n // passes, seed=a.seed + 7919 * p + 104729 * r + 15485863 * q)
+                dr.eval(im)
+                part = im if part is None else part + im
+            if passes > 1:
+                part = part / passes
+            acc = part if acc is None else acc + part
         dr.eval(acc)
         dr.sync_thread()
         times.append(time.perf_counter() - t2)
@@ -149,7 +173,7 @@ def cmd_render(a):
         "mitsuba": mi.__version__, "drjit": dr.__version__, "variant": mi.variant(), "threads": a.threads,
         "spp": a.spp, "passes": a.passes, "import_s": round(t_import - t_start, 4), "load_s": round(t1 - t0, 4),
         "render_s": [round(t, 4) for t in times], "write_s": round(t4 - t3, 4)}, separators=(",", ":")))
-    del img, acc, im, scene  # free the JIT variables before shutdown (no leak report)
+    del img, acc, im, scene, parts, part  # free the JIT variables before shutdown (no leak report)
 
 
 def cmd_check_envmap(a):
@@ -202,6 +226,12 @@ def main():
     r.add_argument("--albedo", type=float, default=0.8)
     r.add_argument("--ground-albedo", type=float, default=0.18)
     r.add_argument("--no-ground", action="store_true")
+    r.add_argument("--sun-weight", type=float, default=None, help="sampling_weight of each directional light")
+    r.add_argument("--env-weight", type=float, default=None, help="sampling_weight of the envmap")
+    r.add_argument("--emitters", choices=["all", "lights", "env"], default="all",
+                   help="render with only the lights, or only the map")
+    r.add_argument("--separate", type=float, default=0, metavar="F",
+                   help="render the lights (F x spp) and the map ((1 - F) x spp) apart and sum")
     c = sub.add_parser("check-envmap")
     c.add_argument("--width", type=int, default=64)
     c.add_argument("--height", type=int, default=32)

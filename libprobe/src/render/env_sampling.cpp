@@ -49,53 +49,111 @@ double layout_jacobian(const Layout& layout, int i, int j, double x, double y) {
   return dx.cross(dy).length();
 }
 
+namespace {
+
+// Vose's construction of an alias table over n ≥ 1 outcomes of weights wgt (≥ 0, sum > 0): one
+// sweep with two cursors instead of the small/large work lists, so that the only scratch is the
+// residuals (q, n doubles). On return q[k] is the threshold of outcome k and alias[k] its
+// alias; a uniform index k and fraction f pick k if f < q[k], else alias[k]. Zero weights get
+// q = 0 (never picked).
+void build_alias(const double* wgt, std::size_t n, double sum, double* q, std::uint32_t* alias) {
+  for (std::size_t k = 0; k < n; ++k) {
+    q[k] = wgt[k] * (static_cast<double>(n) / sum);
+    alias[k] = static_cast<std::uint32_t>(k);
+  }
+  auto next_small = [&](std::size_t k) { while (k < n && !(q[k] < 1)) ++k; return k; };
+  auto next_large = [&](std::size_t k) { while (k < n && q[k] < 1) ++k; return k; };
+  std::size_t scan = next_small(0);  // every small outcome before it has been given an alias
+  std::size_t large = next_large(0);
+  std::size_t s = scan;
+  while (s < n && large < n) {
+    alias[s] = static_cast<std::uint32_t>(large);  // s keeps q[s], gives 1 − q[s] to large
+    q[large] -= 1 - q[s];
+    if (s == scan) scan = next_small(scan + 1);
+    if (q[large] < 1) {  // large became small
+      if (q[large] < 0) q[large] = 0;  // rounding
+      const std::size_t was = large;
+      large = next_large(large + 1);
+      if (was < scan) {  // the scan has passed it: it is the next small to serve
+        s = was;
+        continue;
+      }
+    }
+    s = scan;
+  }
+  // Left over (rounding): residuals within rounding of 1; and outcomes never served.
+  for (std::size_t k = 0; k < n; ++k)
+    if (alias[k] == k) q[k] = 1;
+}
+
+}  // namespace
+
 EnvSampler::EnvSampler(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
                        double split_threshold)
-    : layout_(layout), w_(layout.width()), h_(layout.height()) {
+    : layout_(layout), w_(layout.width()), h_(layout.height()), split_(split_threshold) {
   if (img.width() != w_ || img.height() != h_)
     throw DataError("", "environment image is " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
                             " but its layout is " + std::to_string(w_) + "x" + std::to_string(h_));
-  cond_.resize(static_cast<std::size_t>(w_) * h_);
-  marginal_.assign(static_cast<std::size_t>(h_) + 1, 0.0);
-  std::vector<double> omega(w_), row(w_);
-  const float* r = img.plane(0);
-  const float* g = img.plane(1);
-  const float* b = img.plane(2);
+  r_ = img.plane(0);
+  g_ = img.plane(1);
+  b_ = img.plane(2);
+  wr_ = weights[0];
+  wg_ = weights[1];
+  wb_ = weights[2];
+  rows_.resize(static_cast<std::size_t>(w_) * h_);
+  marginal_.resize(static_cast<std::size_t>(h_));
+  std::vector<double> omega(w_), row(w_), q(std::max(w_, h_)), row_sum(h_);
+  std::vector<std::uint32_t> alias(std::max(w_, h_));
+  std::vector<double> bright_w;
   for (int j = 0; j < h_; ++j) {
     layout.row_weights(j, omega.data(), nullptr, nullptr);
     double sum = 0;
     const std::size_t o = static_cast<std::size_t>(j) * w_;
     for (int i = 0; i < w_; ++i) {
-      const double y = weights[0] * r[o + i] + weights[1] * g[o + i] + weights[2] * b[o + i];
-      double wgt = (std::isfinite(y) && y > 0) ? y * omega[i] : 0.0;
+      const double y = luminance(o + i);
+      double wgt = y * omega[i];
       if (wgt > 0 && y > split_threshold) {  // the bright part's
         bright_.push_back(o + i);
+        bright_w.push_back(wgt);
         bright_total_ += wgt;
-        bright_cdf_.push_back(bright_total_);
         wgt = 0;
       }
       sum += wgt;
-      row[i] = sum;
+      row[i] = wgt;
     }
-    float* c = cond_.data() + o;
+    Alias* a = rows_.data() + o;
     if (sum > 0) {
-      for (int i = 0; i < w_; ++i) c[i] = static_cast<float>(row[i] / sum);
+      build_alias(row.data(), w_, sum, q.data(), alias.data());
+      for (int i = 0; i < w_; ++i) a[i] = Alias{static_cast<float>(q[i]), alias[i]};
     } else {
-      for (int i = 0; i < w_; ++i) c[i] = static_cast<float>((i + 1.0) / w_);
+      for (int i = 0; i < w_; ++i) a[i] = Alias{1.0f, static_cast<std::uint32_t>(i)};  // never picked
     }
-    c[w_ - 1] = 1.0f;
-    marginal_[j + 1] = marginal_[j] + sum;
+    row_sum[j] = sum;
+    total_ += sum;
+  }
+  if (total_ > 0) {
+    build_alias(row_sum.data(), h_, total_, q.data(), alias.data());
+    for (int j = 0; j < h_; ++j) marginal_[j] = RowAlias{q[j], alias[j]};
+    inv_total_ = 1 / total_;
+  }
+  if (bright_total_ > 0) {
+    std::vector<double> bq(bright_.size());
+    std::vector<std::uint32_t> ba(bright_.size());
+    build_alias(bright_w.data(), bright_.size(), bright_total_, bq.data(), ba.data());
+    bright_alias_.resize(bright_.size());
+    for (std::size_t k = 0; k < bright_.size(); ++k) bright_alias_[k] = Alias{static_cast<float>(bq[k]), ba[k]};
+    inv_bright_total_ = 1 / bright_total_;
   }
   if (layout.kind() == LayoutKind::kLatLong) {
     band_z_.resize(static_cast<std::size_t>(h_) + 1);
     for (int j = 0; j <= h_; ++j) band_z_[j] = std::cos(kPi * j / h_);
+    col_cs_.resize(2 * static_cast<std::size_t>(w_));
+    for (int i = 0; i < w_; ++i) {
+      const double phi = 2 * kPi * (static_cast<double>(i) / w_ - 0.5);
+      col_cs_[2 * i] = std::cos(phi);
+      col_cs_[2 * i + 1] = std::sin(phi);
+    }
   }
-  total_ = marginal_[h_];
-  if (total_ > 0)
-    for (double& m : marginal_) m /= total_;
-  marginal_[h_] = 1.0;
-  for (double& c : bright_cdf_) c /= bright_total_;
-  if (!bright_cdf_.empty()) bright_cdf_.back() = 1.0;
 }
 
 double bright_threshold(const Image& img, const Layout& layout, const std::array<double, 3>& weights) {
@@ -103,6 +161,8 @@ double bright_threshold(const Image& img, const Layout& layout, const std::array
   // to the end bins).
   constexpr int kPerStop = 16, kLo = -64, kBins = 128 * kPerStop;
   std::vector<double> omega_of(kBins, 0.0), power_of(kBins, 0.0);
+  double edges[kPerStop];
+  for (int k = 0; k < kPerStop; ++k) edges[k] = std::exp2(static_cast<double>(k) / kPerStop);
   std::vector<double> omega(layout.width());
   double power = 0, sphere = 0;
   for (int j = 0; j < layout.height(); ++j) {
@@ -113,7 +173,14 @@ double bright_threshold(const Image& img, const Layout& layout, const std::array
       const double y = weights[0] * img.plane(0)[o + i] + weights[1] * img.plane(1)[o + i] +
                        weights[2] * img.plane(2)[o + i];
       if (!(std::isfinite(y) && y > 0) || !(omega[i] > 0)) continue;
-      const int bin = std::clamp(static_cast<int>(std::floor((std::log2(y) - kLo) * kPerStop)), 0, kBins - 1);
+      // floor((log2 y − kLo) · kPerStop) without the logarithm: y = m 2^e, 2m in [1, 2), and
+      // the 1/16 stop within the octave from 2m against the edges 2^(k/16) (4 comparisons).
+      int e;
+      const double m2 = 2 * std::frexp(y, &e);
+      int k = 0;
+      for (int step = kPerStop / 2; step > 0; step /= 2)
+        if (m2 >= edges[k + step]) k += step;
+      const int bin = std::clamp((e - 1 - kLo) * kPerStop + k, 0, kBins - 1);
       omega_of[bin] += omega[i];
       power_of[bin] += y * omega[i];
       power += y * omega[i];
@@ -136,28 +203,16 @@ double bright_threshold(const Image& img, const Layout& layout, const std::array
 
 double EnvSampler::pixel_probability(int i, int j) const {
   if (i < 0 || j < 0 || i >= w_ || j >= h_) return 0.0;
-  if (!bright_.empty()) {
-    const std::uint64_t k = static_cast<std::uint64_t>(j) * w_ + i;
-    const auto it = std::lower_bound(bright_.begin(), bright_.end(), k);
-    if (it != bright_.end() && *it == k) {
-      const std::size_t n = static_cast<std::size_t>(it - bright_.begin());
-      return bright_cdf_[n] - (n > 0 ? bright_cdf_[n - 1] : 0.0);
-    }
-  }
-  return rest_probability(i, j);
-}
-
-double EnvSampler::rest_probability(int i, int j) const {
-  if (total_ <= 0) return 0.0;
-  const float* c = cond_.data() + static_cast<std::size_t>(j) * w_;
-  const double pc = static_cast<double>(c[i]) - (i > 0 ? static_cast<double>(c[i - 1]) : 0.0);
-  return (marginal_[j + 1] - marginal_[j]) * pc;
+  const double y = luminance(static_cast<std::size_t>(j) * w_ + i);
+  const double wgt = y * layout_.solid_angle(i, j);
+  if (!(wgt > 0)) return 0.0;
+  return wgt * (y > split_ ? inv_bright_total_ : inv_total_);
 }
 
 double EnvSampler::point_density(int i, int j, double x, double y) const {
   if (layout_.kind() == LayoutKind::kLatLong) {
-    // The pixel's band, from the same row edges sample_in_pixel() draws in (no trigonometry).
-    const double om = 2 * kPi / w_ * (band_z_[j] - band_z_[j + 1]);
+    // The pixel's band, whose height in z sample_in_pixel() draws from.
+    const double om = layout_.solid_angle(i, j);
     return om > 0 ? 1.0 / om : 0.0;
   }
   const double jac = layout_jacobian(layout_, i, j, x, y);
@@ -187,41 +242,54 @@ double EnvSampler::point_density(int i, int j, double x, double y) const {
 
 bool EnvSampler::sample(double u1, double u2, double u3, double u4, EnvSample* s) const {
   if (total_ <= 0) return false;
-  // Row: first j with u1 < marginal[j + 1].
-  auto mit = std::upper_bound(marginal_.begin() + 1, marginal_.end(), u1);
-  int j = static_cast<int>(mit - marginal_.begin()) - 1;
-  j = std::clamp(j, 0, h_ - 1);
-  while (j > 0 && marginal_[j + 1] - marginal_[j] <= 0) --j;  // u1 rounding onto an empty row
-  const float* c = cond_.data() + static_cast<std::size_t>(j) * w_;
-  const float* cit = std::upper_bound(c, c + w_, static_cast<float>(u2),
-                                      [](float a, float b) { return a < b; });
-  const int i = std::clamp(static_cast<int>(cit - c), 0, w_ - 1);
-  return sample_in_pixel(i, j, rest_probability(i, j), u3, u4, s);
+  // Row, then pixel: an index from the uniform's integer part, the alias decision from its
+  // fraction.
+  const double vj = u1 * h_;
+  int j = std::min(static_cast<int>(vj), h_ - 1);
+  const RowAlias& m = marginal_[j];
+  if (!(vj - j < m.q)) j = static_cast<int>(m.alias);
+  const double vi = u2 * w_;
+  int i = std::min(static_cast<int>(vi), w_ - 1);
+  const Alias& a = rows_[static_cast<std::size_t>(j) * w_ + i];
+  if (!(vi - i < a.q)) i = static_cast<int>(a.alias);
+  return sample_in_pixel(i, j, u3, u4, s);
 }
 
 bool EnvSampler::sample_bright(double u1, double, double u3, double u4, EnvSample* s) const {
   if (bright_.empty()) return false;
-  const std::size_t k = std::min<std::size_t>(
-      static_cast<std::size_t>(std::upper_bound(bright_cdf_.begin(), bright_cdf_.end(), u1) - bright_cdf_.begin()),
-      bright_.size() - 1);
+  const double v = u1 * static_cast<double>(bright_.size());
+  std::size_t k = std::min(static_cast<std::size_t>(v), bright_.size() - 1);
+  if (!(v - static_cast<double>(k) < bright_alias_[k].q)) k = bright_alias_[k].alias;
   const int i = static_cast<int>(bright_[k] % static_cast<std::uint64_t>(w_));
   const int j = static_cast<int>(bright_[k] / static_cast<std::uint64_t>(w_));
-  return sample_in_pixel(i, j, bright_cdf_[k] - (k > 0 ? bright_cdf_[k - 1] : 0.0), u3, u4, s);
+  return sample_in_pixel(i, j, u3, u4, s);
 }
 
-bool EnvSampler::sample_in_pixel(int i, int j, double p, double u3, double u4, EnvSample* s) const {
-  if (!(p > 0)) return false;
+bool EnvSampler::sample_in_pixel(int i, int j, double u3, double u4, EnvSample* s) const {
   s->x = i;
   s->y = j;
   if (layout_.kind() == LayoutKind::kLatLong) {
-    const double phi = 2 * kPi * ((i + u3) / w_ - 0.5);
-    const double z_top = band_z_[j], z_bot = band_z_[j + 1];  // sin e
-    const double z = z_bot + (z_top - z_bot) * u4;
+    // φ = φ0 + d, d uniform in [0, 2π/w): the edge's cos and sin turned by d.
+    const double d = (2 * kPi / w_) * u3;
+    double sd, cd;
+    if (w_ >= 256) {  // d < 0.0246: the series' first omitted terms, d^9/9! and d^10/10!, < 1e-20
+      const double d2 = d * d;
+      sd = d * (1 - d2 / 6 * (1 - d2 / 20 * (1 - d2 / 42)));
+      cd = 1 - d2 / 2 * (1 - d2 / 12 * (1 - d2 / 30 * (1 - d2 / 56)));
+    } else {
+      sd = std::sin(d);
+      cd = std::cos(d);
+    }
+    const double c0 = col_cs_[2 * static_cast<std::size_t>(i)], s0 = col_cs_[2 * static_cast<std::size_t>(i) + 1];
+    // z uniform over the band's height Ω / (2π / w), down from its top edge.
+    const double z = band_z_[j] - layout_.solid_angle(i, j) * (w_ / (2 * kPi)) * u4;
     const double rxy = std::sqrt(std::max(0.0, 1 - z * z));
-    s->direction = Vec3(std::sin(phi) * rxy, z, -std::cos(phi) * rxy);
-    s->pdf = p * point_density(i, j, 0, 0);
+    s->direction = Vec3((s0 * cd + c0 * sd) * rxy, z, -(c0 * cd - s0 * sd) * rxy);
+    s->pdf = latlong_pdf(i, j);
     return s->pdf > 0;
   }
+  const double p = pixel_probability(i, j);
+  if (!(p > 0)) return false;
   // Rejection inside a rim pixel: further points from a generator seeded by (u3, u4), so that
   // the accepted point is uniform over pixel ∩ domain.
   std::uint64_t state = static_cast<std::uint64_t>(u3 * 0x1.0p32) * 0x9E3779B97F4A7C15ull ^
@@ -250,15 +318,45 @@ double EnvSampler::pdf_at(double x, double y) const {
   if (!usable()) return 0.0;
   const int i = std::clamp(static_cast<int>(std::floor(x)), 0, w_ - 1);
   const int j = std::clamp(static_cast<int>(std::floor(y)), 0, h_ - 1);
+  if (layout_.kind() == LayoutKind::kLatLong) return latlong_pdf(i, j);
   const double p = pixel_probability(i, j);
   if (!(p > 0)) return 0.0;
   constexpr double e = 1e-9;
   return p * point_density(i, j, std::clamp(x, i + e, i + 1 - e), std::clamp(y, j + e, j + 1 - e));
 }
 
+double EnvSampler::realised_probability(int i, int j) const {
+  if (i < 0 || j < 0 || i >= w_ || j >= h_) return 0.0;
+  const std::uint64_t k = static_cast<std::uint64_t>(j) * w_ + i;
+  const auto it = std::lower_bound(bright_.begin(), bright_.end(), k);
+  if (it != bright_.end() && *it == k) {
+    const std::size_t n = static_cast<std::size_t>(it - bright_.begin());
+    double p = bright_alias_[n].q;
+    for (const Alias& a : bright_alias_)
+      if (a.alias == n && &a != &bright_alias_[n]) p += 1 - static_cast<double>(a.q);
+    return p / static_cast<double>(bright_.size());
+  }
+  if (total_ <= 0) return 0.0;
+  double pj = std::min(1.0, marginal_[j].q);
+  for (int r = 0; r < h_; ++r)
+    if (r != j && marginal_[r].alias == static_cast<std::uint32_t>(j)) pj += 1 - marginal_[r].q;
+  const Alias* row = rows_.data() + static_cast<std::size_t>(j) * w_;
+  double pi = row[i].q;
+  for (int c = 0; c < w_; ++c)
+    if (c != i && row[c].alias == static_cast<std::uint32_t>(i)) pi += 1 - static_cast<double>(row[c].q);
+  return pj / h_ * pi / w_;
+}
+
+std::size_t EnvSampler::table_bytes(int w, int h, std::size_t n_bright) {
+  return static_cast<std::size_t>(w) * h * sizeof(Alias) + static_cast<std::size_t>(h) * sizeof(RowAlias) +
+         (static_cast<std::size_t>(h) + 1 + 2 * static_cast<std::size_t>(w)) * sizeof(double) +
+         n_bright * (sizeof(std::uint64_t) + sizeof(Alias));
+}
+
 std::size_t EnvSampler::memory_bytes() const {
-  return cond_.size() * sizeof(float) + (marginal_.size() + band_z_.size()) * sizeof(double) +
-         bright_.size() * (sizeof(std::uint64_t) + sizeof(double));
+  return rows_.size() * sizeof(Alias) + marginal_.size() * sizeof(RowAlias) +
+         (band_z_.size() + col_cs_.size()) * sizeof(double) +
+         bright_.size() * sizeof(std::uint64_t) + bright_alias_.size() * sizeof(Alias);
 }
 
 }  // namespace probe

@@ -93,11 +93,8 @@ Rgb Material::sample(const Vec3& n, const Vec3& wo, bool inside, Rng& rng, Vec3*
     return {fc[0] / *pdf, fc[1] / *pdf, fc[2] / *pdf};
   }
   if (kind == MaterialKind::kLambert) {
-    Vec3 t, b;
-    frame(n, &t, &b);
-    const double phi = 2 * kPi * u2;
-    const double r = std::sqrt(u1), z = std::sqrt(std::max(0.0, 1 - u1));
-    *wi = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + n * z;
+    *wi = cosine_direction(n, u1, u2);
+    const double z = std::sqrt(std::max(0.0, 1 - u1));
     *pdf = z / kPi;
     if (!(z > 0) || n.dot(wo) <= 0) return grey(0);
     return grey(albedo);

@@ -38,11 +38,41 @@ inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t index) {
   return r.next();
 }
 
-// Orthonormal frame around n.
+// Orthonormal frame (t, b, n) around unit n, right-handed, without a square root or a division
+// by a small number (Duff, Burgess, Christensen, Hery, Kensler, Liani & Villemin, "Building an
+// orthonormal basis, revisited", JCGT 6(1), 2017, listing 3).
 inline void frame(const Vec3& n, Vec3* t, Vec3* b) {
-  const Vec3 a = std::abs(n.x) > 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
-  *t = n.cross(a).normalized();
-  *b = n.cross(*t);
+  const double sign = std::copysign(1.0, n.z), a = -1 / (sign + n.z), c = n.x * n.y * a;
+  *t = Vec3(1 + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  *b = Vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+// sin and cos of 2π u, u in [0, 1), without libm: the quadrant from 4u, then Taylor series to
+// degree 17 / 16 about the quadrant's centre (|x| ≤ π/4: first omitted terms < 5e-17, i.e.
+// double rounding). A third of sincos's instructions; every direction sampler draws its
+// azimuth through it.
+inline void sincos_2pi(double u, double* sn, double* cs) {
+  const double q4 = 4 * u;
+  const int q = static_cast<int>(q4) & 3;
+  const double x = (q4 - std::floor(q4) - 0.5) * (kPi / 2), x2 = x * x;  // θ = (q + ½) π/2 + x
+  const double s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72 * (1 - x2 / 110 * (1 - x2 / 156 * (1 - x2 / 210 * (1 - x2 / 272))))))));
+  const double c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90 * (1 - x2 / 132 * (1 - x2 / 182 * (1 - x2 / 240)))))));
+  // sin and cos of the quadrant's centre (q + ½) π/2: (±√½, ±√½).
+  constexpr double h = 0.70710678118654752440;
+  const double sa = (q == 0 || q == 1) ? h : -h, ca = (q == 0 || q == 3) ? h : -h;
+  *sn = sa * c + ca * s;
+  *cs = ca * c - sa * s;
+}
+
+// A cosine-distributed direction about unit n from (u1, u2) (Malley: the disk point at radius
+// √u1, azimuth 2π u2, lifted to the hemisphere); its pdf is (n · d) / π = √(1 − u1) / π.
+inline Vec3 cosine_direction(const Vec3& n, double u1, double u2) {
+  Vec3 t, b;
+  frame(n, &t, &b);
+  double sn, cs;
+  sincos_2pi(u2, &sn, &cs);
+  const double r = std::sqrt(u1), z = std::sqrt(std::max(0.0, 1 - u1));
+  return t * (r * cs) + b * (r * sn) + n * z;
 }
 
 inline Vec3 reflect(const Vec3& v, const Vec3& n) { return n * (2 * n.dot(v)) - v; }  // v away from surface
@@ -83,10 +113,12 @@ struct Material {
   Vec3 ggx_normal(const Vec3& n, double u1, double u2, double* cos_h) const {
     Vec3 t, b;
     frame(n, &t, &b);
-    const double a2 = alpha * alpha, phi = 2 * kPi * u2;
+    const double a2 = alpha * alpha;
     *cos_h = std::sqrt((1 - u1) / (1 + (a2 - 1) * u1));
     const double sin_h = std::sqrt(std::max(0.0, 1 - *cos_h * *cos_h));
-    return t * (sin_h * std::cos(phi)) + b * (sin_h * std::sin(phi)) + n * *cos_h;
+    double sn, cs;
+    sincos_2pi(u2, &sn, &cs);
+    return t * (sin_h * cs) + b * (sin_h * sn) + n * *cos_h;
   }
   // The media of a dielectric: wo's (the sphere's when inside) and the other side's.
   void media(bool inside, double* eta_o, double* eta_t) const {

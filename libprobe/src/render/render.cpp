@@ -7,6 +7,7 @@
 #include "probe/photometry/lights.h"
 
 #include "core/parallel.h"
+#include "render/latlong_lookup.h"
 #include "render/materials.h"
 
 #include <algorithm>
@@ -95,6 +96,8 @@ struct Scene::Impl {
   std::vector<Material> mats;  // one per sphere
   std::vector<std::unique_ptr<BrdfSampler>> table_samplers;
   std::vector<Cone> cones;  // one per light
+  bool latlong;
+  LatLongLookup latlong_lookup;
 
   Impl(const Image& e, const Layout& l, const std::array<double, 3>& w, std::vector<RenderLight> li,
        const RenderSettings& st)
@@ -102,7 +105,9 @@ struct Scene::Impl {
         layout(l),
         sampler(e, l, w, st.split_map && st.sampling == SamplingMode::kMis ? bright_threshold(e, l, w) : HUGE_VAL),
         lights(std::move(li)),
-        s(st) {
+        s(st),
+        latlong(l.kind() == LayoutKind::kLatLong),
+        latlong_lookup(l) {
     centres = sphere_centres(s);
     std::vector<SphereMaterial> kinds{{s.material, s.table}};
     kinds.insert(kinds.end(), s.extra_spheres.begin(), s.extra_spheres.end());
@@ -206,8 +211,9 @@ struct Scene::Impl {
             Vec3 t, b;
             frame(l.direction, &t, &b);
             const double z = 1 - rng.uniform() * (1 - cone.cos_r), r = std::sqrt(std::max(0.0, 1 - z * z));
-            const double phi = 2 * kPi * rng.uniform();
-            d = t * (r * std::cos(phi)) + b * (r * std::sin(phi)) + l.direction * z;
+            double sn, cs;
+            sincos_2pi(rng.uniform(), &sn, &cs);
+            d = t * (r * cs) + b * (r * sn) + l.direction * z;
             scale = cone.scale * cone.omega;  // L_disk / pdf
           }
           Rgb fc;
@@ -254,14 +260,22 @@ struct Scene::Impl {
   // A ray leaving the scene: the map (MIS-weighted against its NEE) and, for camera and mirror
   // rays, the disk lights (which NEE handles for every other material).
   void escape(const Vec3& d, bool delta, double pb, const Rgb& beta, std::array<double, 3>& L) const {
-    double x, y;
-    layout.image_point(d, &x, &y);
-    const auto le = at_point(x, y);
-    double w = 1;
-    if (!delta && s.sampling == SamplingMode::kMis && sampler.usable()) {
-      const double pl = sampler.pdf_at(x, y);
-      w = pb * pb / (pb * pb + pl * pl);
+    std::array<double, 3> le;
+    double pl = 0;
+    const bool weigh = !delta && s.sampling == SamplingMode::kMis && sampler.usable();
+    if (latlong) {
+      int i, j;
+      latlong_lookup.pixel(d, &i, &j);
+      le = pixel(i, j);
+      if (weigh) pl = sampler.latlong_pdf(i, j);
+    } else {
+      double x, y;
+      layout.image_point(d, &x, &y);
+      le = at_point(x, y);
+      if (weigh) pl = sampler.pdf_at(x, y);
     }
+    double w = 1;
+    if (weigh) w = pb * pb / (pb * pb + pl * pl);
     for (int c = 0; c < 3; ++c) L[c] += beta[c] * w * le[c];
     if (delta)
       for (std::size_t k = 0; k < lights.size(); ++k)

@@ -6,6 +6,8 @@
 #include "probe/core/text_file.h"
 #include "probe/core/math.h"
 
+#include "render/materials.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -128,11 +130,8 @@ bool BrdfSampler::sample(const Vec3& n, const Vec3& wo, double u1, double u2, Ve
   const Row& r = rows_[row_of(so)];
   if (u1 >= r.lobe) {  // the cosine, u1 rescaled
     u1 = (u1 - r.lobe) / (1 - r.lobe);
-    const Vec3 a = std::abs(n.x) > 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
-    const Vec3 t = n.cross(a).normalized(), b = n.cross(t);
-    const double rr = std::sqrt(u1), z = std::sqrt(std::max(0.0, 1 - u1)), phi = 2 * kPi * u2;
-    *wi = t * (rr * std::cos(phi)) + b * (rr * std::sin(phi)) + n * z;
-    return z > 0;
+    *wi = render_detail::cosine_direction(n, u1, u2);  // as the analytic Lambert's
+    return 1 - u1 > 0;
   }
   u1 /= r.lobe;
   const std::size_t np = t_.phi_deg.size();

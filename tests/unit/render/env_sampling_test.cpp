@@ -64,7 +64,7 @@ TEST_P(EnvSamplingLayouts, HistogramFollowsLuminanceTimesSolidAngle) {
   int dof = -1;
   for (std::size_t k = 0; k < expect.size(); ++k) {
     const double m = n * expect[k] / total;
-    EXPECT_NEAR(s.pixel_probability(k % w, k / w), expect[k] / total, 1e-6) << k;  // float CDFs: ~1e-7
+    EXPECT_NEAR(s.pixel_probability(k % w, k / w), expect[k] / total, 1e-12 * expect[k] / total) << k;
     if (m < 5) continue;  // chi-square needs expected counts ≥ 5
     chi2 += (hist[k] - m) * (hist[k] - m) / m;
     ++dof;
@@ -223,12 +223,101 @@ TEST(EnvSampling, BlackMapIsNotUsable) {
   EXPECT_EQ(s.pdf(Vec3(0, 1, 0)), 0.0);
 }
 
-TEST(EnvSampling, TablesAreAThirdOfTheFloatImage) {
+// The tables: 8 bytes a pixel + 24 a row + 16 a column (+ 16 a bright pixel), as counted by table_bytes();
+// for a 16k lat-long map that is 0.67× its float RGB image, within the 1× bound.
+TEST(EnvSampling, TablesAreTwoThirdsOfTheFloatImage) {
   const Layout layout(LayoutKind::kLatLong, 512, 256);
   Image img(512, 256);
-  EnvSampler s(img, layout, kW);
-  EXPECT_LE(s.memory_bytes(), 512u * 256u * 4u + 2 * 257u * 8u);  // a float per pixel + 2 row tables
-  EXPECT_LE(s.memory_bytes(), img.pixel_count() * 3 * sizeof(float) / 2);  // ≤ 1× the float image
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t k = 0; k < img.pixel_count(); ++k) img.plane(c)[k] = 1.0f;
+  img.at(1, 3, 4) = 1e9f;
+  EnvSampler s(img, layout, kW, 1e6);
+  ASSERT_EQ(s.parts(), 2);
+  EXPECT_EQ(s.memory_bytes(), EnvSampler::table_bytes(512, 256, 1));
+  EXPECT_EQ(EnvSampler::table_bytes(512, 256, 1), 512u * 256u * 8u + 256u * 24u + 8u + 512u * 16u + 16u);
+  const double image16k = 16384.0 * 8192.0 * 3 * sizeof(float);
+  EXPECT_LE(EnvSampler::table_bytes(16384, 8192, 0), 0.67 * image16k);
+  // A sun left in the map adds at most 0.1 % of the sphere's pixels (bright_threshold).
+  EXPECT_LE(EnvSampler::table_bytes(16384, 8192, 16384u * 8192u / 1000), image16k);
+}
+
+// The alias tables pick each pixel with the probability pixel_probability() reports (which the
+// densities use): read back from the tables, exact up to the float thresholds, for every pixel,
+// on maps with zero pixels, empty rows and a bright part; and a chi-square of 10^6 samples.
+TEST(EnvSampling, AliasTablesRealiseThePixelProbabilities) {
+  for (LayoutKind kind : {LayoutKind::kLatLong, LayoutKind::kCubeVCross, LayoutKind::kAngular}) {
+    int w, h;
+    default_size(kind, 128, &w, &h);
+    const Layout layout(kind, w, h);
+    Image img = test_map(layout, 5000.0, std::cos(5 * kPi / 180));
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const double r = u(rng);
+        const float g = r < 0.2 ? 0.0f : static_cast<float>(std::exp(8 * u(rng) - 4));  // 20 % zeros, 1e-2..1e2
+        if (j == h / 3) for (int c = 0; c < 3; ++c) img.at(c, i, j) = 0.0f;  // an empty row
+        else if (img.at(1, i, j) < 100) for (int c = 0; c < 3; ++c) img.at(c, i, j) *= g;
+      }
+    const double t0 = bright_threshold(img, layout, kW), t = std::isfinite(t0) ? t0 : 1000.0;
+    const EnvSampler s(img, layout, kW, t);
+    ASSERT_EQ(s.parts(), 2) << layout_name(kind);
+    double sum[2] = {0, 0}, worst = 0;
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const double p = s.pixel_probability(i, j), q = s.realised_probability(i, j);
+        if (p == 0) {
+          EXPECT_EQ(q, 0.0) << i << "," << j;
+          continue;
+        }
+        worst = std::max(worst, std::abs(q / p - 1));
+        sum[lum(img, i, j) > t ? 1 : 0] += p;
+      }
+    EXPECT_LT(worst, 1e-6) << layout_name(kind);
+    EXPECT_NEAR(sum[0], 1.0, 1e-9);
+    EXPECT_NEAR(sum[1], 1.0, 1e-9);
+    // Samples of part 0 follow its probabilities; zero pixels and the empty row are never hit.
+    const int n = 1000000;
+    std::vector<int> hist(static_cast<std::size_t>(w) * h);
+    for (int k = 0; k < n; ++k) {
+      EnvSample e;
+      if (s.sample(u(rng), u(rng), u(rng), u(rng), &e)) ++hist[static_cast<std::size_t>(e.y) * w + e.x];
+    }
+    double chi2 = 0;
+    int dof = -1;
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const int c = hist[static_cast<std::size_t>(j) * w + i];
+        const bool bright = lum(img, i, j) > t;
+        const double m = bright ? 0.0 : n * s.pixel_probability(i, j);
+        if (m == 0) {
+          EXPECT_EQ(c, 0) << i << "," << j;
+          continue;
+        }
+        if (m < 5) continue;
+        chi2 += (c - m) * (c - m) / m;
+        ++dof;
+      }
+    EXPECT_LT(chi2, dof + 6 * std::sqrt(2.0 * dof)) << "dof " << dof;
+  }
+}
+
+// latlong_pdf() (the renderer's escape path) is pdf_at() and pdf() of the pixel's directions.
+TEST(EnvSampling, LatLongPdfIsPdfAt) {
+  const Layout layout(LayoutKind::kLatLong, 64, 32);
+  const Image img = test_map(layout, 3000.0, std::cos(3 * kPi / 180));
+  const EnvSampler s(img, layout, kW, bright_threshold(img, layout, kW));
+  ASSERT_EQ(s.parts(), 2);
+  for (int j = 0; j < 32; ++j)
+    for (int i = 0; i < 64; ++i) {
+      Vec3 d;
+      layout.pixel_direction(i, j, &d);
+      EXPECT_DOUBLE_EQ(s.latlong_pdf(i, j), s.pdf_at(i + 0.5, j + 0.5));
+      EXPECT_DOUBLE_EQ(s.latlong_pdf(i, j), s.pdf(d));
+      EXPECT_NEAR(s.latlong_pdf(i, j) * layout.solid_angle(i, j), s.pixel_probability(i, j), 1e-12);
+    }
+  EXPECT_EQ(s.latlong_pdf(-1, 0), 0.0);
+  EXPECT_EQ(s.latlong_pdf(0, 32), 0.0);
 }
 
 // The split threshold: a sun (a 0.5° disc of luminance 1e5 in a sky of 1) is split off at
