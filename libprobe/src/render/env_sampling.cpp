@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace probe {
 
@@ -175,11 +176,16 @@ double bright_threshold(const Image& img, const Layout& layout, const std::array
       if (!(std::isfinite(y) && y > 0) || !(omega[i] > 0)) continue;
       // floor((log2 y − kLo) · kPerStop) without the logarithm: y = m 2^e, 2m in [1, 2), and
       // the 1/16 stop within the octave from 2m against the edges 2^(k/16) (4 comparisons).
-      int e;
-      const double m2 = 2 * std::frexp(y, &e);
+      std::uint64_t bits;
+      std::memcpy(&bits, &y, sizeof bits);
+      const int e = static_cast<int>((bits >> 52) & 0x7ff) - 1022;  // y = m 2^e, m in [½, 1)
+      bits = (bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull;
+      double m2;  // 2m in [1, 2)
+      std::memcpy(&m2, &bits, sizeof m2);
       int k = 0;
       for (int step = kPerStop / 2; step > 0; step /= 2)
         if (m2 >= edges[k + step]) k += step;
+      // (A subnormal y, e = −1022, lands in bin 0 as it did through log2.)
       const int bin = std::clamp((e - 1 - kLo) * kPerStop + k, 0, kBins - 1);
       omega_of[bin] += omega[i];
       power_of[bin] += y * omega[i];
@@ -274,8 +280,8 @@ bool EnvSampler::sample_in_pixel(int i, int j, double u3, double u4, EnvSample* 
     double sd, cd;
     if (w_ >= 256) {  // d < 0.0246: the series' first omitted terms, d^9/9! and d^10/10!, < 1e-20
       const double d2 = d * d;
-      sd = d * (1 - d2 / 6 * (1 - d2 / 20 * (1 - d2 / 42)));
-      cd = 1 - d2 / 2 * (1 - d2 / 12 * (1 - d2 / 30 * (1 - d2 / 56)));
+      sd = d + d * d2 * (-0.16666666666666666 + d2 * (0.008333333333333333 + d2 * (-0.0001984126984126984)));
+      cd = 1 + d2 * (-0.5 + d2 * (0.041666666666666664 + d2 * (-0.001388888888888889 + d2 * (2.48015873015873e-05))));
     } else {
       sd = std::sin(d);
       cd = std::cos(d);

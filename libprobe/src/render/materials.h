@@ -48,15 +48,27 @@ inline void frame(const Vec3& n, Vec3* t, Vec3* b) {
 }
 
 // sin and cos of 2π u, u in [0, 1), without libm: the quadrant from 4u, then Taylor series to
-// degree 17 / 16 about the quadrant's centre (|x| ≤ π/4: first omitted terms < 5e-17, i.e.
-// double rounding). A third of sincos's instructions; every direction sampler draws its
-// azimuth through it.
+// degree 15 / 16 about the quadrant's centre (|x| ≤ π/4: first omitted terms < 6e-17 relative,
+// i.e. double rounding), in Horner form with the coefficients ±1/k! as constants (no
+// division). Every direction sampler draws its azimuth through it.
 inline void sincos_2pi(double u, double* sn, double* cs) {
   const double q4 = 4 * u;
   const int q = static_cast<int>(q4) & 3;
   const double x = (q4 - std::floor(q4) - 0.5) * (kPi / 2), x2 = x * x;  // θ = (q + ½) π/2 + x
-  const double s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72 * (1 - x2 / 110 * (1 - x2 / 156 * (1 - x2 / 210 * (1 - x2 / 272))))))));
-  const double c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90 * (1 - x2 / 132 * (1 - x2 / 182 * (1 - x2 / 240)))))));
+  const double s =
+      x + x * x2 *
+              (-0.16666666666666666 +
+               x2 * (0.008333333333333333 +
+                     x2 * (-0.0001984126984126984 +
+                           x2 * (2.7557319223985893e-06 +
+                                 x2 * (-2.505210838544172e-08 + x2 * (1.6059043836821613e-10 + x2 * -7.647163731819816e-13))))));
+  const double c =
+      1 + x2 * (-0.5 +
+                x2 * (0.041666666666666664 +
+                      x2 * (-0.001388888888888889 +
+                            x2 * (2.48015873015873e-05 +
+                                  x2 * (-2.755731922398589e-07 +
+                                        x2 * (2.08767569878681e-09 + x2 * (-1.1470745597729725e-11 + x2 * 4.779477332387385e-14)))))));
   // sin and cos of the quadrant's centre (q + ½) π/2: (±√½, ±√½).
   constexpr double h = 0.70710678118654752440;
   const double sa = (q == 0 || q == 1) ? h : -h, ca = (q == 0 || q == 3) ? h : -h;
