@@ -3,6 +3,7 @@
 
 #include "probe/core/error.h"
 #include "probe/core/math.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -90,7 +91,7 @@ void build_alias(const double* wgt, std::size_t n, double sum, double* q, std::u
 }  // namespace
 
 EnvSampler::EnvSampler(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
-                       double split_threshold)
+                       double split_threshold, int threads)
     : layout_(layout), w_(layout.width()), h_(layout.height()), split_(split_threshold) {
   if (img.width() != w_ || img.height() != h_)
     throw DataError("", "environment image is " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
@@ -103,35 +104,52 @@ EnvSampler::EnvSampler(const Image& img, const Layout& layout, const std::array<
   wb_ = weights[2];
   rows_.resize(static_cast<std::size_t>(w_) * h_);
   marginal_.resize(static_cast<std::size_t>(h_));
-  std::vector<double> omega(w_), row(w_), q(std::max(w_, h_)), row_sum(h_);
-  std::vector<std::uint32_t> alias(std::max(w_, h_));
-  std::vector<double> bright_w;
-  for (int j = 0; j < h_; ++j) {
-    layout.row_weights(j, omega.data(), nullptr, nullptr);
-    double sum = 0;
-    const std::size_t o = static_cast<std::size_t>(j) * w_;
-    for (int i = 0; i < w_; ++i) {
-      const double y = luminance(o + i);
-      double wgt = y * omega[i];
-      if (wgt > 0 && y > split_threshold) {  // the bright part's
-        bright_.push_back(o + i);
-        bright_w.push_back(wgt);
-        bright_total_ += wgt;
-        wgt = 0;
+  std::vector<double> q(h_), row_sum(h_);
+  std::vector<std::uint32_t> alias(h_);
+  // The rows' tables on every core (a 16k map has 134 M pixels): each strip of rows keeps its
+  // bright pixels apart; they are joined in row order and every sum is taken in pixel order
+  // below, so the tables do not depend on the thread count.
+  constexpr int kStrip = 64;
+  const int strips = (h_ + kStrip - 1) / kStrip;
+  std::vector<std::vector<std::uint64_t>> strip_bright(strips);
+  std::vector<std::vector<double>> strip_bright_w(strips);
+  parallel_for(strips, 1, threads, [&](int s0, int s1) {
+    std::vector<double> omega(w_), row(w_), rq(w_);
+    std::vector<std::uint32_t> ra(w_);
+    for (int s = s0; s < s1; ++s) {
+      for (int j = s * kStrip; j < std::min(h_, (s + 1) * kStrip); ++j) {
+        layout.row_weights(j, omega.data(), nullptr, nullptr);
+        double sum = 0;
+        const std::size_t o = static_cast<std::size_t>(j) * w_;
+        for (int i = 0; i < w_; ++i) {
+          const double y = luminance(o + i);
+          double wgt = y * omega[i];
+          if (wgt > 0 && y > split_threshold) {  // the bright part's
+            strip_bright[s].push_back(o + i);
+            strip_bright_w[s].push_back(wgt);
+            wgt = 0;
+          }
+          sum += wgt;
+          row[i] = wgt;
+        }
+        Alias* a = rows_.data() + o;
+        if (sum > 0) {
+          build_alias(row.data(), w_, sum, rq.data(), ra.data());
+          for (int i = 0; i < w_; ++i) a[i] = Alias{static_cast<float>(rq[i]), ra[i]};
+        } else {
+          for (int i = 0; i < w_; ++i) a[i] = Alias{1.0f, static_cast<std::uint32_t>(i)};  // never picked
+        }
+        row_sum[j] = sum;
       }
-      sum += wgt;
-      row[i] = wgt;
     }
-    Alias* a = rows_.data() + o;
-    if (sum > 0) {
-      build_alias(row.data(), w_, sum, q.data(), alias.data());
-      for (int i = 0; i < w_; ++i) a[i] = Alias{static_cast<float>(q[i]), alias[i]};
-    } else {
-      for (int i = 0; i < w_; ++i) a[i] = Alias{1.0f, static_cast<std::uint32_t>(i)};  // never picked
-    }
-    row_sum[j] = sum;
-    total_ += sum;
+  });
+  for (int j = 0; j < h_; ++j) total_ += row_sum[j];
+  std::vector<double> bright_w;
+  for (int s = 0; s < strips; ++s) {
+    bright_.insert(bright_.end(), strip_bright[s].begin(), strip_bright[s].end());
+    bright_w.insert(bright_w.end(), strip_bright_w[s].begin(), strip_bright_w[s].end());
   }
+  for (double wgt : bright_w) bright_total_ += wgt;
   if (total_ > 0) {
     build_alias(row_sum.data(), h_, total_, q.data(), alias.data());
     for (int j = 0; j < h_; ++j) marginal_[j] = RowAlias{q[j], alias[j]};

@@ -103,7 +103,8 @@ struct Scene::Impl {
        const RenderSettings& st)
       : env(e),
         layout(l),
-        sampler(e, l, w, st.split_map && st.sampling == SamplingMode::kMis ? bright_threshold(e, l, w) : HUGE_VAL),
+        sampler(e, l, w, st.split_map && st.sampling == SamplingMode::kMis ? bright_threshold(e, l, w) : HUGE_VAL,
+                st.threads),
         lights(std::move(li)),
         s(st),
         latlong(l.kind() == LayoutKind::kLatLong),

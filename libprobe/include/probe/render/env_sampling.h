@@ -60,9 +60,10 @@ class EnvSampler {
   // Weights: Y = max(0, weights · rgb) of each pixel times its exact solid angle. Pixels with
   // Y > split_threshold form the bright part (none by default: one part). Throws DataError
   // (empty path) when the image size differs from the layout's. img and layout must outlive
-  // the sampler (probabilities are read from the image).
+  // the sampler (probabilities are read from the image). The tables are built on `threads`
+  // threads (0: one per core); they are the same for any count.
   EnvSampler(const Image& img, const Layout& layout, const std::array<double, 3>& weights,
-             double split_threshold = HUGE_VAL);
+             double split_threshold = HUGE_VAL, int threads = 0);
 
   // False when every pixel has zero weight (a black map): nothing to sample.
   bool usable() const { return total_ > 0 || bright_total_ > 0; }
