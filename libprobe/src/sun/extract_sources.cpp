@@ -71,19 +71,9 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
     });
   } else {
     // Only kept tiles can hold a peak (map_covers_search); the sort below fixes the order.
-    constexpr int T = LuminanceMap::kTile;
-    for (std::size_t t = 0; t < map.tile_slot.size(); ++t) {
-      if (map.tile_slot[t] < 0) continue;
-      const int i0 = static_cast<int>(t % map.tiles_x) * T, j0 = static_cast<int>(t / map.tiles_x) * T;
-      for (int j = j0; j < std::min(map.height, j0 + T); ++j)
-        for (int i = i0; i < std::min(map.width, i0 + T); ++i) {
-          const std::int64_t p = static_cast<std::int64_t>(j) * map.width + i;
-          const int s = map.segment(p);
-          if (s == kMasked) continue;
-          const float y = map.lum(p);
-          if (is_peak(s, y)) peaks.emplace_back(y, p);
-        }
-    }
+    map.for_each_kept_pixel([&](std::int64_t p, int s, float y) {
+      if (is_peak(s, y)) peaks.emplace_back(y, p);
+    });
   }
   std::sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;

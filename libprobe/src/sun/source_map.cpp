@@ -260,23 +260,14 @@ bool map_covers_search(const LuminanceMap& map, const std::vector<Segment>& segm
   }
   // Every peak is in a kept tile. The regions are whole when no segment holding a peak has
   // its floor below the level (a segment without a peak has no region, whatever its floor).
-  constexpr int T = LuminanceMap::kTile;
-  for (std::size_t t = 0; t < map.tile_slot.size(); ++t) {
-    if (map.tile_slot[t] < 0) continue;
-    const int i0 = static_cast<int>(t % map.tiles_x) * T, j0 = static_cast<int>(t / map.tiles_x) * T;
-    for (int j = j0; j < std::min(map.height, j0 + T); ++j)
-      for (int i = i0; i < std::min(map.width, i0 + T); ++i) {
-        const std::int64_t p = static_cast<std::int64_t>(j) * map.width + i;
-        const int s = map.segment(p);
-        if (s == kMasked) continue;
-        const float y = map.lum(p);
-        const bool at_plateau = plateau_peaks[s] && y >= plateau;
-        if (!(y > peak_units[s] || at_plateau)) continue;
-        const float floor = at_plateau ? std::min(floor_units[s], plateau / 1.5f) : floor_units[s];
-        if (level > floor) return false;
-      }
-  }
-  return true;
+  bool whole = true;
+  map.for_each_kept_pixel([&](std::int64_t, int s, float y) {
+    const bool at_plateau = plateau_peaks[s] && y >= plateau;
+    if (!(y > peak_units[s] || at_plateau)) return;
+    const float floor = at_plateau ? std::min(floor_units[s], plateau / 1.5f) : floor_units[s];
+    if (level > floor) whole = false;
+  });
+  return whole;
 }
 
 }  // namespace probe

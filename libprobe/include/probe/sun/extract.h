@@ -38,6 +38,7 @@
 #include "probe/photometry/lights.h"
 #include "probe/photometry/range.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -142,6 +143,21 @@ struct LuminanceMap {
   }
   static std::size_t in_tile_of(int i, int j) { return static_cast<std::size_t>(j % kTile) * kTile + i % kTile; }
   std::size_t in_tile(std::int64_t p) const { return in_tile_of(static_cast<int>(p % width), static_cast<int>(p / width)); }
+  // Calls fn(p, segment, luminance) for every unmasked pixel p of the kept tiles of a sparse
+  // map, tile by tile (row-major within each).
+  template <class Fn>
+  void for_each_kept_pixel(Fn&& fn) const {
+    for (std::size_t t = 0; t < tile_slot.size(); ++t) {
+      if (tile_slot[t] < 0) continue;
+      const int i0 = static_cast<int>(t % tiles_x) * kTile, j0 = static_cast<int>(t / tiles_x) * kTile;
+      for (int j = j0; j < std::min(height, j0 + kTile); ++j)
+        for (int i = i0; i < std::min(width, i0 + kTile); ++i) {
+          const std::int64_t p = static_cast<std::int64_t>(j) * width + i;
+          const int s = segment(p);
+          if (s != 255) fn(p, s, lum(p));
+        }
+    }
+  }
 };
 
 // Builds the map the source search needs while a probe streams (probe-range), without the
