@@ -42,8 +42,8 @@ exports_of = $(foreach t,$(export_targets),$(OUT)/$(1)/rig-$(t).$(ext_$(t)))
 # contend with the other jobs' for the same cores); THREADS=0 (one per core) for a few large
 # probes made with -j1.
 THREADS ?= 1
-t := --threads $(THREADS)
-render = --width $(RENDER_SIZE) --height $(RENDER_SIZE) --spp $(RENDER_SPP) $(t)
+threads_opt := --threads $(THREADS)
+render = --width $(RENDER_SIZE) --height $(RENDER_SIZE) --spp $(RENDER_SPP) $(threads_opt)
 
 .DELETE_ON_ERROR:
 .SUFFIXES:
@@ -75,17 +75,17 @@ define probe_rules
 # A probe that cannot be read (65, 66) still gets its row, marked "error".
 $(OUT)/$(1)/range.tsv: $(call src,$(1))
 	@mkdir -p $$(@D)
-	$$(call step,$(1),probe-range,probe-range -q $(t) --tsv $$< > $$@.tmp; rc=$$$$?; { [ $$$$rc -le 1 ] || [ $$$$rc -eq 65 ] || [ $$$$rc -eq 66 ]; } && mv $$@.tmp $$@)
+	$$(call step,$(1),probe-range,probe-range -q $(threads_opt) --tsv $$< > $$@.tmp; rc=$$$$?; { [ $$$$rc -le 1 ] || [ $$$$rc -eq 65 ] || [ $$$$rc -eq 66 ]; } && mv $$@.tmp $$@)
 
 $(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json &: $(call src,$(1))
 	@mkdir -p $$(@D)
-	$$(call step,$(1),probe-sun-extract,probe-sun-extract -q $(t) $$< -o $(OUT)/$(1)/cut.exr --lights-out $(OUT)/$(1)/lights.json > /dev/null)
+	$$(call step,$(1),probe-sun-extract,probe-sun-extract -q $(threads_opt) $$< -o $(OUT)/$(1)/cut.exr --lights-out $(OUT)/$(1)/lights.json > /dev/null)
 
 $(OUT)/$(1)/compensated.json: $(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json
-	$$(call step,$(1),probe-compensate,probe-compensate -q $(t) $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json --lights-out $$@ > /dev/null)
+	$$(call step,$(1),probe-compensate,probe-compensate -q $(threads_opt) $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json --lights-out $$@ > /dev/null)
 
 $(OUT)/$(1)/reconstructed.json $(OUT)/$(1)/reconstructed.exr &: $(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json $(PROBES)/$(1).site
-	$$(call step,$(1),probe-reconstruct,set --; while IFS= read -r a; do set -- "$$$$@" "$$$$a"; done < $(PROBES)/$(1).site; probe-reconstruct -q $(t) $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json -o $(OUT)/$(1)/reconstructed.exr --lights-out $(OUT)/$(1)/reconstructed.json "$$$$@" > /dev/null)
+	$$(call step,$(1),probe-reconstruct,set --; while IFS= read -r a; do set -- "$$$$@" "$$$$a"; done < $(PROBES)/$(1).site; probe-reconstruct -q $(threads_opt) $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json -o $(OUT)/$(1)/reconstructed.exr --lights-out $(OUT)/$(1)/reconstructed.json "$$$$@" > /dev/null)
 
 $(OUT)/$(1)/before.exr $(call png_of,$(1),before) &: $(call src,$(1))
 	@mkdir -p $$(@D)
@@ -99,7 +99,7 @@ $(foreach n,$(names),$(eval $(call probe_rules,$(n))))
 # One renderer's scene for the cut probe and its compensated lights. $(1): the target.
 define export_rule
 $(OUT)/%/rig-$(1).$(ext_$(1)): $(OUT)/%/cut.exr $(OUT)/%/compensated.json
-	$$(call step,$$*,export-$(1),probe-export -q $(t) $$< --lights $(OUT)/$$*/compensated.json --target $(1) $(if $(filter pbrt,$(1)),--copy-map) -o $$@ > /dev/null)
+	$$(call step,$$*,export-$(1),probe-export -q $(threads_opt) $$< --lights $(OUT)/$$*/compensated.json --target $(1) $(if $(filter pbrt,$(1)),--copy-map) -o $$@ > /dev/null)
 endef
 $(foreach t,$(export_targets),$(eval $(call export_rule,$(t))))
 
