@@ -32,11 +32,10 @@ cli_test(hostile.brackets-in-strings RC 0
   SETUP "${H_CUT} && sed 's/\"nits_rule\"/\"x\": \"[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\",&/' in.l.json > in.b.json"
   CMD "probe-compensate -q in.cut.exr --lights in.b.json --lights-out ok.json" CHECK "grep -q '\"x\": \"\\[\\[\\[' ok.json")
 
-# An input that can be read only once (a FIFO): probe-range's source search must not need a
-# second read of it, so its report is the regular file's.
-cli_test(hostile.input-fifo RC 0 SETUP "${H_SKY} && mkfifo ok.fifo && probe-range --json in.exr | sed 's/in\\.exr/X/' > ok.file.json"
-  CMD "(timeout 10 cat in.exr > ok.fifo &) && probe-range --json ok.fifo | sed 's/ok\\.fifo/X/' > ok.fifo.json"
-  CHECK "cmp ok.file.json ok.fifo.json")
+# An input that is not a regular file (a FIFO) is refused before it is opened (it could not be
+# read twice, nor its size checked); timeout turns a hang on the open into a failure.
+cli_test(hostile.input-fifo RC 66 SETUP "mkfifo ok.fifo" CMD "timeout 20 probe-range ok.fifo"
+  STDERR "not a regular file")
 
 # 2. Outputs that are not regular files are written through; a link is followed; one file twice
 # is refused.

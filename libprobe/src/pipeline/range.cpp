@@ -10,7 +10,6 @@
 #include "probe/sun/extract.h"
 
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <optional>
 #include <ostream>
@@ -86,10 +85,9 @@ Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const
   // The sun : sky ratio needs the sources: SourceMapBuilder keeps, of a lat-long probe, only
   // the tiles around its bright pixels (other layouts: a luminance map of the whole probe, one
   // float and three bytes per pixel); --no-sources keeps probe-range a pass of a few strips.
-  // Why no budget from stdin, a pipe or a device: it cannot be read again if the kept tiles
-  // fall short (only a regular file can).
-  std::error_code ec;
-  const bool once_only = path == "-" || !std::filesystem::is_regular_file(path, ec);
+  // Why no budget from stdin: it cannot be read again if the kept tiles fall short (other
+  // inputs are regular files: open_probe refuses the rest).
+  const bool once_only = path == "-";
   std::optional<SourceMapBuilder> builder;
   if (!o.no_sources)
     builder.emplace(layout, weights, /*chroma=*/true,
