@@ -11,7 +11,8 @@ set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 case $seconds in '' | *[!0-9]*) echo "usage: scripts/fuzz.sh [SECONDS]" >&2; exit 64 ;; esac
-./scripts/install-deps.sh
+# clang: libFuzzer's compiler; libclang-rt-14-dev: its fuzzer and sanitizer runtimes.
+./scripts/install-deps.sh clang libclang-rt-14-dev
 build=${PROBE_FUZZ_BUILD_DIR:-build-fuzz}
 if [ ! -f "$build/CMakeCache.txt" ]; then
   # -O1 -g1 as the sanitizer build (scripts/test.sh).

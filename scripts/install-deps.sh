@@ -1,8 +1,9 @@
 #!/bin/sh
 # Installs the Debian 12 packages probe-tools builds and tests with. Idempotent:
-# packages already present are not fetched again. Run as root (or with sudo).
+# packages already present are not fetched again. Run as root (or with sudo). Arguments: more
+# packages to install with them (scripts/fuzz.sh: clang and its libFuzzer runtime).
 set -eu
-pkgs="build-essential cmake ninja-build pkgconf perl
+pkgs="$* build-essential cmake ninja-build pkgconf perl
 libopenexr-dev libimath-dev libopenimageio-dev openimageio-tools
 libopencolorio-dev libgeographiclib-dev libceres-dev libcli11-dev
 nlohmann-json3-dev libgtest-dev libhowardhinnant-date-dev libdeflate-dev tzdata jq"
