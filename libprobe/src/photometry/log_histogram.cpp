@@ -5,33 +5,7 @@
 
 namespace probe {
 
-LogHistogram::LogHistogram() {
-  const std::size_t n = static_cast<std::size_t>(kMaxExp - kMinExp) * kBinsPerOctave;
-  weight_.assign(n, 0.0);
-  lo_.assign(n, 1e300);
-  hi_.assign(n, 0.0);
-}
-
-long LogHistogram::bin(double l) const {
-  if (!(l > 0.0)) return -1;
-  // Why frexp and not log2: 1/64 of the mantissa range per bin is as good for percentiles (each
-  // bin keeps its extremes) and costs a few bit operations instead of a log per pixel.
-  int e = 0;
-  const double f = std::frexp(l, &e);  // l = f · 2^e, f in [0.5, 1)
-  const long b = static_cast<long>(e - 1 - kMinExp) * kBinsPerOctave +
-                 static_cast<long>((2.0 * f - 1.0) * kBinsPerOctave);
-  return std::clamp(b, 0L, static_cast<long>(weight_.size()) - 1);
-}
-
-void LogHistogram::add(long b, double l, double omega) {
-  if (b < 0) {
-    zero_weight_ += omega;
-    return;
-  }
-  weight_[b] += omega;
-  lo_[b] = std::min(lo_[b], l);
-  hi_[b] = std::max(hi_[b], l);
-}
+LogHistogram::LogHistogram() : bins_(static_cast<std::size_t>(kMaxExp - kMinExp) * kBinsPerOctave) {}
 
 // Why: exact sorting would need every pixel in memory (1 GB at 16k); a histogram of 64 bins per
 // octave holds the answer to within 1.6 % in the worst case and exactly whenever the percentile falls in
@@ -41,32 +15,32 @@ double LogHistogram::percentile(double p, double total) const {
   const double target = p / 100.0 * total;
   double cum = zero_weight_;
   if (cum >= target && zero_weight_ > 0.0) return 0.0;
-  for (std::size_t b = 0; b < weight_.size(); ++b) {
-    if (weight_[b] <= 0.0) continue;
-    if (cum + weight_[b] >= target) {
-      if (lo_[b] == hi_[b]) return lo_[b];
-      const double f = std::clamp((target - cum) / weight_[b], 0.0, 1.0);
-      return lo_[b] * std::pow(hi_[b] / lo_[b], f);
+  for (const Bin& b : bins_) {
+    if (b.weight <= 0.0) continue;
+    if (cum + b.weight >= target) {
+      if (b.lo == b.hi) return b.lo;
+      const double f = std::clamp((target - cum) / b.weight, 0.0, 1.0);
+      return b.lo * std::pow(b.hi / b.lo, f);
     }
-    cum += weight_[b];
+    cum += b.weight;
   }
-  for (std::size_t b = weight_.size(); b-- > 0;)
-    if (weight_[b] > 0.0) return hi_[b];
+  for (std::size_t b = bins_.size(); b-- > 0;)
+    if (bins_[b].weight > 0.0) return bins_[b].hi;
   return 0.0;
 }
 
 void LogHistogram::merge(const LogHistogram& o) {
-  for (std::size_t b = 0; b < weight_.size(); ++b) {
-    weight_[b] += o.weight_[b];
-    lo_[b] = std::min(lo_[b], o.lo_[b]);
-    hi_[b] = std::max(hi_[b], o.hi_[b]);
+  for (std::size_t b = 0; b < bins_.size(); ++b) {
+    bins_[b].weight += o.bins_[b].weight;
+    bins_[b].lo = std::min(bins_[b].lo, o.bins_[b].lo);
+    bins_[b].hi = std::max(bins_[b].hi, o.bins_[b].hi);
   }
   zero_weight_ += o.zero_weight_;
 }
 
 double LogHistogram::total_weight() const {
   double t = zero_weight_;
-  for (double w : weight_) t += w;
+  for (const Bin& b : bins_) t += b.weight;
   return t;
 }
 

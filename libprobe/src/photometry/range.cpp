@@ -87,42 +87,60 @@ void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, cons
 }
 
 void RangeAnalysis::add_rows_part(int part, int y0, int n, const float* r, const float* g, const float* b) {
-  const int w = layout_.width();
-  std::vector<double> omega(w), up(w), down(w);
   if (part == 0 && !statistics_) return;
+  const int w = layout_.width();
+  std::vector<double> omega, up, down;  // the weights of rows that differ along the row
   for (int k = 0; k < n; ++k) {
     const int j = y0 + k;
-    layout_.row_weights(j, omega.data(), up.data(), down.data());
     const std::size_t o = static_cast<std::size_t>(k) * w;
-    if (part == 0) {
-      for (int i = 0; i < w; ++i) {
-        if (omega[i] <= 0.0) continue;
-        const double l = w_[0] * r[o + i] + w_[1] * g[o + i] + w_[2] * b[o + i];
-        const bool sky = up[i] > down[i];  // same rule as PhotometryPass
-        // Each pixel goes to one region; the whole map is their merge (finish), half the work.
-        (sky ? sky_ : ground_).add(sky_.hist.bin(l), l, omega[i]);
-      }
-      continue;
+    double wo = 0.0, wu = 0.0, wd = 0.0;
+    if (layout_.uniform_row_weights(j, &wo, &wu, &wd)) {
+      const auto same = [](double v) { return [v](int) { return v; }; };
+      add_row(part, j, r + o, g + o, b + o, same(wo), same(wu), same(wd));
+    } else {
+      if (omega.empty()) omega.resize(w), up.resize(w), down.resize(w);
+      layout_.row_weights(j, omega.data(), up.data(), down.data());
+      const auto at = [](const std::vector<double>& v) { return [&v](int i) { return v[i]; }; };
+      add_row(part, j, r + o, g + o, b + o, at(omega), at(up), at(down));
     }
+  }
+}
+
+// One row of one part. Why a template on the weights: a lat-long row's pixels share one set,
+// read as scalars instead of filled into three rows (a tenth of the pass at 16k); the sums
+// take the same values in the same order either way, so the bits do not change.
+template <typename Weight>
+void RangeAnalysis::add_row(int part, int j, const float* r, const float* g, const float* b, Weight omega,
+                            Weight up, Weight down) {
+  const int w = layout_.width();
+  if (part == 0) {
     for (int i = 0; i < w; ++i) {
-      if (omega[i] <= 0.0) continue;
-      const float cr = r[o + i], cg = g[o + i], cb = b[o + i];
-      const double l = w_[0] * cr + w_[1] * cg + w_[2] * cb;
-      const bool sky = up[i] > down[i];
-      up_ += l * up[i];
-      down_ += l * down[i];
-      const float m = std::max(cr, std::max(cg, cb));
-      if (half_source_ && m >= 65504.0f)
-        d_.at_half_ceiling += (cr >= 65504.0f) + (cg >= 65504.0f) + (cb >= 65504.0f);
-      if (m == 0.0f) ++d_.zero_pixels;
-      if (m > 0.0f && m >= near_floor_) note_channel_max(m, neutral(cr, cg, cb, m));
-      if (l > d_.peak_luminance) {
-        d_.peak_luminance = l;
-        d_.peak_x = i;
-        d_.peak_y = j;
-        d_.peak_in_sky = sky;
-        peak_neutral_ = cr == cg && cg == cb;
-      }
+      if (omega(i) <= 0.0) continue;
+      const double l = w_[0] * r[i] + w_[1] * g[i] + w_[2] * b[i];
+      const bool sky = up(i) > down(i);  // same rule as PhotometryPass
+      // Each pixel goes to one region; the whole map is their merge (finish), half the work.
+      (sky ? sky_ : ground_).add(sky_.hist.bin(l), l, omega(i));
+    }
+    return;
+  }
+  for (int i = 0; i < w; ++i) {
+    if (omega(i) <= 0.0) continue;
+    const float cr = r[i], cg = g[i], cb = b[i];
+    const double l = w_[0] * cr + w_[1] * cg + w_[2] * cb;
+    const bool sky = up(i) > down(i);
+    up_ += l * up(i);
+    down_ += l * down(i);
+    const float m = std::max(cr, std::max(cg, cb));
+    if (half_source_ && m >= 65504.0f)
+      d_.at_half_ceiling += (cr >= 65504.0f) + (cg >= 65504.0f) + (cb >= 65504.0f);
+    if (m == 0.0f) ++d_.zero_pixels;
+    if (m > 0.0f && m >= near_floor_) note_channel_max(m, neutral(cr, cg, cb, m));
+    if (l > d_.peak_luminance) {
+      d_.peak_luminance = l;
+      d_.peak_x = i;
+      d_.peak_y = j;
+      d_.peak_in_sky = sky;
+      peak_neutral_ = cr == cg && cg == cb;
     }
   }
 }

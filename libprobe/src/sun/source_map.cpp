@@ -41,7 +41,6 @@ struct SourceMapBuilder::State {
       kept;
   std::vector<std::int32_t> free_slots;
   std::int32_t slots = 0;
-  std::vector<double> omega, upw, downw;
 
   State(const Layout& l, const std::array<double, 3>& weights, bool c) : layout(l), w(weights), chroma(c) {}
 
@@ -153,13 +152,11 @@ SourceMapBuilder::SourceMapBuilder(const Layout& layout, const std::array<double
   m.column_sector.resize(m.width);
   for (int i = 0; i < m.width; ++i) m.column_sector[i] = static_cast<std::uint8_t>(kSectors * (i + 0.5) / m.width);
   m.row_segment.resize(m.height);
-  s.omega.resize(m.width);
-  s.upw.resize(m.width);
-  s.downw.resize(m.width);
   for (int j = 0; j < m.height; ++j) {
-    layout.row_weights(j, s.omega.data(), nullptr, nullptr);
+    double omega = 0.0, up = 0.0, down = 0.0;
+    layout.uniform_row_weights(j, &omega, &up, &down);
     const double el = 90.0 - 180.0 * (j + 0.5) / m.height;
-    m.row_segment[j] = s.omega[0] > 0.0 ? static_cast<std::uint8_t>(segment_index(-180.0, el)) : kMasked;
+    m.row_segment[j] = omega > 0.0 ? static_cast<std::uint8_t>(segment_index(-180.0, el)) : kMasked;
   }
   // segment_coefficients' sample (extract_map.cpp): every stride-th row and column.
   m.sample_stride = std::max(1, m.width / 2048);
@@ -195,12 +192,13 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
     float* sample = j % m.sample_stride == 0
                         ? m.sample_y.data() + static_cast<std::size_t>(j / m.sample_stride) * m.sample_width
                         : nullptr;
-    s.layout.row_weights(j, s.omega.data(), s.upw.data(), s.downw.data());
+    // Lat-long: one set of weights for the whole row (Layout::uniform_row_weights).
+    double omega = 0.0, upw = 0.0, downw = 0.0;
+    s.layout.uniform_row_weights(j, &omega, &upw, &downw);
     const int band = m.row_segment[j];
     double row_up = 0.0, row_down = 0.0;
     for (int i = 0; i < width; ++i) {
       float yv;
-      const double omega = s.omega[i];
       // luminance_rows codes every pixel's chroma, masked or not, from this l.
       const double l = w[0] * r[off + i] + w[1] * g[off + i] + w[2] * b[off + i];
       if (bl) bl[i] = l;
@@ -208,8 +206,8 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
         yv = 0.0f;
       } else {
         yv = static_cast<float>(l);
-        row_up += l * s.upw[i];
-        row_down += l * s.downw[i];
+        row_up += l * upw;
+        row_down += l * downw;
         if (band != kMasked) {
           const int sg = band + m.column_sector[i];
           const double lp = std::max(0.0, l);

@@ -80,6 +80,16 @@ class Layout {
   // caller-provided arrays; any pointer may be null. The fast path for whole-image passes:
   // lat-long O(W) copies, other layouts share work between neighbouring pixels.
   void row_weights(int j, double* omega, double* up, double* down) const;
+  // Lat-long only (false otherwise, and for j outside the image): every pixel of row j has the
+  // same three weights, which this gives without filling a row (the per-pixel loops of the
+  // streaming passes then read scalars; the values are row_weights' own, bit for bit).
+  bool uniform_row_weights(int j, double* omega, double* up, double* down) const {
+    if (kind_ != LayoutKind::kLatLong || j < 0 || j >= height_) return false;
+    *omega = band_omega_[j];
+    *up = band_up_[j];
+    *down = band_down_[j];
+    return true;
+  }
   // True when the pixel has a non-zero solid angle. A valid pixel on the rim of a disc layout
   // may have its centre outside the disc (direction(i + ½, j + ½) false): take the nearest
   // point of the domain, or sub-sample.

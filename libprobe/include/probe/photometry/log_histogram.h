@@ -2,6 +2,9 @@
 // regions without holding its pixels (probe-range's statistics, the extraction's segment levels).
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace probe {
@@ -14,7 +17,16 @@ class LogHistogram {
   static constexpr int kMinExp = -80, kMaxExp = 80;
   LogHistogram();
   long bin(double l) const;  // −1 for l ≤ 0
-  void add(long bin, double l, double omega);
+  void add(long bin, double l, double omega) {
+    if (bin < 0) {
+      zero_weight_ += omega;
+      return;
+    }
+    Bin& b = bins_[static_cast<std::size_t>(bin)];
+    b.weight += omega;
+    b.lo = std::min(b.lo, l);
+    b.hi = std::max(b.hi, l);
+  }
   void add(double l, double omega) { add(bin(l), l, omega); }
   void merge(const LogHistogram& other);
   // The value below which fraction p/100 of `total` weight lies (total: the weight added,
@@ -23,8 +35,28 @@ class LogHistogram {
   double total_weight() const;
 
  private:
-  std::vector<double> weight_, lo_, hi_;
+  // Why one array of triples: a pixel touches one bin's weight and both extremes, so they
+  // share a cache line (the streaming passes add every pixel of a 16k probe).
+  struct Bin {
+    double weight = 0.0, lo = 1e300, hi = 0.0;
+  };
+  std::vector<Bin> bins_;
   double zero_weight_ = 0;
 };
+
+// Inline: called for every pixel. l = 2^(E − 1023) · (1 + M / 2^52) for a normal double with
+// biased exponent E and mantissa M; its octave is E − 1023 and its 1/64 of the octave the top
+// six bits of M: the bin frexp would give ((2f − 1) · 64 = M / 2^46 exactly) in a few bit
+// operations. Subnormals (E = 0) fall below 2^kMinExp, into bin 0, like every value there.
+inline long LogHistogram::bin(double l) const {
+  if (!(l > 0.0)) return -1;
+  std::uint64_t bits;
+  std::memcpy(&bits, &l, sizeof bits);
+  const long biased = static_cast<long>(bits >> 52);  // the sign bit is 0: l > 0
+  const long last = static_cast<long>(bins_.size()) - 1;
+  if (biased == 2047) return last;  // +Inf
+  const long b = (biased - 1023 - kMinExp) * kBinsPerOctave + static_cast<long>((bits >> 46) & 63u);
+  return std::clamp(b, 0L, last);
+}
 
 }  // namespace probe

@@ -80,6 +80,9 @@ class RangeAnalysis {
     LuminanceStats stats(double k) const;
   };
   void note_channel_max(float m, bool is_neutral);
+  // Row j of part `part`; omega(i), up(i), down(i) give pixel i's weights (range.cpp).
+  template <typename Weight>
+  void add_row(int part, int j, const float* r, const float* g, const float* b, Weight omega, Weight up, Weight down);
 
   const Layout& layout_;
   std::array<double, 3> w_;
