@@ -13,8 +13,8 @@ LogHistogram::LogHistogram() : bins_(static_cast<std::size_t>(kMaxExp - kMinExp)
 double LogHistogram::percentile(double p, double total) const {
   if (total <= 0.0) return 0.0;
   const double target = p / 100.0 * total;
-  double cum = zero_weight_;
-  if (cum >= target && zero_weight_ > 0.0) return 0.0;
+  double cum = zero_.weight;
+  if (cum >= target && zero_.weight > 0.0) return 0.0;
   for (const Bin& b : bins_) {
     if (b.weight <= 0.0) continue;
     if (cum + b.weight >= target) {
@@ -35,11 +35,11 @@ void LogHistogram::merge(const LogHistogram& o) {
     bins_[b].lo = std::min(bins_[b].lo, o.bins_[b].lo);
     bins_[b].hi = std::max(bins_[b].hi, o.bins_[b].hi);
   }
-  zero_weight_ += o.zero_weight_;
+  zero_.weight += o.zero_.weight;
 }
 
 double LogHistogram::total_weight() const {
-  double t = zero_weight_;
+  double t = zero_.weight;
   for (const Bin& b : bins_) t += b.weight;
   return t;
 }

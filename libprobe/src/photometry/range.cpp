@@ -23,6 +23,27 @@ void RangeAnalysis::Region::add(long bin, double l, double omega) {
   sum_omega += omega;
 }
 
+template <typename Luminance>
+void RangeAnalysis::Region::add_row(int n, double omega, Luminance l_at) {
+  // add() for each pixel in turn, with the sums in registers. (Keeping the current bin in
+  // registers too was slower: with camera noise neighbouring pixels change bin at random.)
+  double mn = min, mx = max, mp = min_positive, sl = sum_l, so = sum_omega;
+  for (int i = 0; i < n; ++i) {
+    const double l = l_at(i);
+    hist.add(hist.bin(l), l, omega);
+    mn = std::min(mn, l);
+    mx = std::max(mx, l);
+    if (l > 0.0) mp = std::min(mp, l);
+    sl += l * omega;
+    so += omega;
+  }
+  min = mn;
+  max = mx;
+  min_positive = mp;
+  sum_l = sl;
+  sum_omega = so;
+}
+
 void RangeAnalysis::Region::merge(const Region& o) {
   hist.merge(o.hist);
   min = std::min(min, o.min);
@@ -95,54 +116,65 @@ void RangeAnalysis::add_rows_part(int part, int y0, int n, const float* r, const
     const std::size_t o = static_cast<std::size_t>(k) * w;
     double wo = 0.0, wu = 0.0, wd = 0.0;
     if (layout_.uniform_row_weights(j, &wo, &wu, &wd)) {
-      const auto same = [](double v) { return [v](int) { return v; }; };
-      add_row(part, j, r + o, g + o, b + o, same(wo), same(wu), same(wd));
+      add_row<true>(part, j, r + o, g + o, b + o, &wo, &wu, &wd);
     } else {
       if (omega.empty()) omega.resize(w), up.resize(w), down.resize(w);
       layout_.row_weights(j, omega.data(), up.data(), down.data());
-      const auto at = [](const std::vector<double>& v) { return [&v](int i) { return v[i]; }; };
-      add_row(part, j, r + o, g + o, b + o, at(omega), at(up), at(down));
+      add_row<false>(part, j, r + o, g + o, b + o, omega.data(), up.data(), down.data());
     }
   }
 }
 
-// One row of one part. Why a template on the weights: a lat-long row's pixels share one set,
-// read as scalars instead of filled into three rows (a tenth of the pass at 16k); the sums
-// take the same values in the same order either way, so the bits do not change.
-template <typename Weight>
-void RangeAnalysis::add_row(int part, int j, const float* r, const float* g, const float* b, Weight omega,
-                            Weight up, Weight down) {
+// One row of one part; pixel i's weights are omega[i], up[i], down[i], or with Uniform (a
+// lat-long row) omega[0], up[0], down[0] for every pixel. Why the uniform path: read as
+// scalars instead of filled into three rows (a tenth of the pass at 16k), and a row in one
+// region whose running sums stay in registers. Every sum takes the same values in the same
+// order on either path, so the bits do not change.
+template <bool Uniform>
+void RangeAnalysis::add_row(int part, int j, const float* r, const float* g, const float* b, const double* omega,
+                            const double* up, const double* down) {
   const int w = layout_.width();
+  const auto at = [](const double* v, int i) { return v[Uniform ? 0 : i]; };
   if (part == 0) {
-    for (int i = 0; i < w; ++i) {
-      if (omega(i) <= 0.0) continue;
-      const double l = w_[0] * r[i] + w_[1] * g[i] + w_[2] * b[i];
-      const bool sky = up(i) > down(i);  // same rule as PhotometryPass
-      // Each pixel goes to one region; the whole map is their merge (finish), half the work.
-      (sky ? sky_ : ground_).add(sky_.hist.bin(l), l, omega(i));
+    if constexpr (Uniform) {
+      if (!(omega[0] > 0.0)) return;
+      Region& reg = up[0] > down[0] ? sky_ : ground_;  // same rule as PhotometryPass
+      reg.add_row(w, omega[0], [&](int i) { return w_[0] * r[i] + w_[1] * g[i] + w_[2] * b[i]; });
+    } else {
+      for (int i = 0; i < w; ++i) {
+        if (at(omega, i) <= 0.0) continue;
+        const double l = w_[0] * r[i] + w_[1] * g[i] + w_[2] * b[i];
+        const bool sky = at(up, i) > at(down, i);
+        // Each pixel goes to one region; the whole map is their merge (finish), half the work.
+        (sky ? sky_ : ground_).add(sky_.hist.bin(l), l, at(omega, i));
+      }
     }
     return;
   }
+  double up_sum = up_, down_sum = down_;
+  std::uint64_t zeros = d_.zero_pixels;
   for (int i = 0; i < w; ++i) {
-    if (omega(i) <= 0.0) continue;
+    if (at(omega, i) <= 0.0) continue;
     const float cr = r[i], cg = g[i], cb = b[i];
     const double l = w_[0] * cr + w_[1] * cg + w_[2] * cb;
-    const bool sky = up(i) > down(i);
-    up_ += l * up(i);
-    down_ += l * down(i);
+    up_sum += l * at(up, i);
+    down_sum += l * at(down, i);
     const float m = std::max(cr, std::max(cg, cb));
     if (half_source_ && m >= 65504.0f)
       d_.at_half_ceiling += (cr >= 65504.0f) + (cg >= 65504.0f) + (cb >= 65504.0f);
-    if (m == 0.0f) ++d_.zero_pixels;
+    zeros += m == 0.0f;
     if (m > 0.0f && m >= near_floor_) note_channel_max(m, neutral(cr, cg, cb, m));
     if (l > d_.peak_luminance) {
       d_.peak_luminance = l;
       d_.peak_x = i;
       d_.peak_y = j;
-      d_.peak_in_sky = sky;
+      d_.peak_in_sky = at(up, i) > at(down, i);
       peak_neutral_ = cr == cg && cg == cb;
     }
   }
+  up_ = up_sum;
+  down_ = down_sum;
+  d_.zero_pixels = zeros;
 }
 
 RangeResult RangeAnalysis::finish(double k) const {

@@ -40,6 +40,7 @@ struct SourceMapBuilder::State {
                       std::greater<std::pair<float, std::int32_t>>>
       kept;
   std::vector<std::int32_t> free_slots;
+  std::array<int, kSectors + 1> sector_start{};  // the first column of each sector (column_sector), and the width
   std::int32_t slots = 0;
 
   State(const Layout& l, const std::array<double, 3>& weights, bool c) : layout(l), w(weights), chroma(c) {}
@@ -151,6 +152,10 @@ SourceMapBuilder::SourceMapBuilder(const Layout& layout, const std::array<double
   // The same segments as luminance_rows (extract_map.cpp, fill_rows).
   m.column_sector.resize(m.width);
   for (int i = 0; i < m.width; ++i) m.column_sector[i] = static_cast<std::uint8_t>(kSectors * (i + 0.5) / m.width);
+  for (int k = 0, i = 0; k <= kSectors; ++k) {
+    while (i < m.width && m.column_sector[i] < k) ++i;
+    s.sector_start[k] = k == kSectors ? m.width : i;
+  }
   m.row_segment.resize(m.height);
   for (int j = 0; j < m.height; ++j) {
     double omega = 0.0, up = 0.0, down = 0.0;
@@ -197,29 +202,45 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
     s.layout.uniform_row_weights(j, &omega, &upw, &downw);
     const int band = m.row_segment[j];
     double row_up = 0.0, row_down = 0.0;
-    for (int i = 0; i < width; ++i) {
-      float yv;
-      // luminance_rows codes every pixel's chroma, masked or not, from this l.
-      const double l = w[0] * r[off + i] + w[1] * g[off + i] + w[2] * b[off + i];
-      if (bl) bl[i] = l;
-      if (!(omega > 0.0)) {
-        yv = 0.0f;
-      } else {
-        yv = static_cast<float>(l);
-        row_up += l * upw;
-        row_down += l * downw;
-        if (band != kMasked) {
-          const int sg = band + m.column_sector[i];
-          const double lp = std::max(0.0, l);
-          sum_l[sg] += lp * omega;
-          sum_omega[sg] += omega;
+    // Why runs of one sector and a register for the current tile's maximum: the sums and the
+    // maxima then stay in registers instead of a store and reload per pixel; each takes the
+    // same values in the same order, so the bits are fill_rows'.
+    int tile = 0;
+    float tile_max = tmax[0];
+    for (int k = 0; k < kSectors; ++k) {
+      const int i0 = s.sector_start[k], i1 = s.sector_start[k + 1];
+      const bool summed = omega > 0.0 && band != kMasked;
+      const int sg = summed ? band + k : 0;
+      double seg_l = sum_l[sg], seg_omega = sum_omega[sg];
+      for (int i = i0; i < i1; ++i) {
+        float yv = 0.0f;
+        // luminance_rows codes every pixel's chroma, masked or not, from this l.
+        const double l = w[0] * r[off + i] + w[1] * g[off + i] + w[2] * b[off + i];
+        if (bl) bl[i] = l;
+        if (omega > 0.0) {
+          yv = static_cast<float>(l);
+          row_up += l * upw;
+          row_down += l * downw;
+          if (summed) {
+            seg_l += std::max(0.0, l) * omega;
+            seg_omega += omega;
+          }
         }
+        by[i] = yv;
+        if (i / T != tile) {
+          tmax[tile] = tile_max;
+          tile = i / T;
+          tile_max = tmax[tile];
+        }
+        tile_max = std::max(tile_max, yv);
+        if (sample && i % m.sample_stride == 0) sample[i / m.sample_stride] = yv;
       }
-      by[i] = yv;
-      float& t = tmax[i / T];
-      t = std::max(t, yv);
-      if (sample && i % m.sample_stride == 0) sample[i / m.sample_stride] = yv;
+      if (summed) {
+        sum_l[sg] = seg_l;
+        sum_omega[sg] = seg_omega;
+      }
     }
+    tmax[tile] = tile_max;
     up += row_up;
     down += row_down;
     if (j % T == T - 1 || j == m.height - 1) {

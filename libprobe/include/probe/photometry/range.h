@@ -76,13 +76,17 @@ class RangeAnalysis {
     LogHistogram hist;
     double min = 1e300, max = 0, min_positive = 1e300, sum_l = 0, sum_omega = 0;
     void add(long bin, double l, double omega);
+    // n ≥ 1 pixels of one solid angle, pixel i's luminance l_at(i): add() for each in turn.
+    template <typename Luminance>
+    void add_row(int n, double omega, Luminance l_at);
     void merge(const Region& other);
     LuminanceStats stats(double k) const;
   };
   void note_channel_max(float m, bool is_neutral);
-  // Row j of part `part`; omega(i), up(i), down(i) give pixel i's weights (range.cpp).
-  template <typename Weight>
-  void add_row(int part, int j, const float* r, const float* g, const float* b, Weight omega, Weight up, Weight down);
+  // Row j of part `part` (range.cpp); Uniform: every pixel has the weights omega[0], up[0], down[0].
+  template <bool Uniform>
+  void add_row(int part, int j, const float* r, const float* g, const float* b, const double* omega,
+               const double* up, const double* down);
 
   const Layout& layout_;
   std::array<double, 3> w_;
