@@ -15,21 +15,8 @@ class LogHistogram {
  public:
   static constexpr int kBinsPerOctave = 64;
   static constexpr int kMinExp = -80, kMaxExp = 80;
-  // A bin's weight and the extremes of its values (the bin of values ≤ 0 keeps only its weight).
-  struct Bin {
-    double weight = 0.0, lo = 1e300, hi = 0.0;
-    void add(double l, double omega) {
-      weight += omega;
-      lo = std::min(lo, l);
-      hi = std::max(hi, l);
-    }
-  };
   LogHistogram();
   long bin(double l) const;  // −1 for l ≤ 0
-  // Bin b's storage (b = −1: the values ≤ 0). For a pass that keeps the bin of a run of values
-  // in registers and stores it back when the run ends: the same sums in the same order as
-  // add(), so the same bits, without a store and reload per value.
-  Bin& slot(long b) { return b < 0 ? zero_ : bins_[static_cast<std::size_t>(b)]; }
   void add(long b, double l, double omega) { slot(b).add(l, omega); }
   void add(double l, double omega) { add(bin(l), l, omega); }
   void merge(const LogHistogram& other);
@@ -39,10 +26,20 @@ class LogHistogram {
   double total_weight() const;
 
  private:
+  // A bin's weight and the extremes of its values.
+  struct Bin {
+    double weight = 0.0, lo = 1e300, hi = 0.0;
+    void add(double l, double omega) {
+      weight += omega;
+      lo = std::min(lo, l);
+      hi = std::max(hi, l);
+    }
+  };
   // Why one array of triples: a pixel touches one bin's weight and both extremes, so they
   // share a cache line (the streaming passes add every pixel of a 16k probe).
   std::vector<Bin> bins_;
-  Bin zero_;
+  Bin zero_;  // the values ≤ 0 (its weight only is read)
+  Bin& slot(long b) { return b < 0 ? zero_ : bins_[static_cast<std::size_t>(b)]; }
 };
 
 // Inline: called for every pixel. l = 2^(E − 1023) · (1 + M / 2^52) for a normal double with
