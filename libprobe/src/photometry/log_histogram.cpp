@@ -5,7 +5,23 @@
 
 namespace probe {
 
-LogHistogram::LogHistogram() : bins_(static_cast<std::size_t>(kMaxExp - kMinExp) * kBinsPerOctave) {}
+LogHistogram::LogHistogram() = default;
+
+void LogHistogram::cover(long b) {
+  if (b >= first_ && b < first_ + static_cast<long>(bins_.size())) return;
+  // Why a margin of four octaves: a region's values drift a little past the first ones seen,
+  // and each extension copies the bins.
+  constexpr long kMargin = 4 * kBinsPerOctave;
+  long lo = std::max(0L, b - kMargin), hi = std::min(kBins, b + kMargin + 1);
+  if (!bins_.empty()) {
+    lo = std::min(lo, first_);
+    hi = std::max(hi, first_ + static_cast<long>(bins_.size()));
+  }
+  std::vector<Bin> wider(static_cast<std::size_t>(hi - lo));
+  std::copy(bins_.begin(), bins_.end(), wider.begin() + (first_ - lo));
+  bins_ = std::move(wider);
+  first_ = lo;
+}
 
 // Why: exact sorting would need every pixel in memory (1 GB at 16k); a histogram of 64 bins per
 // octave holds the answer to within 1.6 % in the worst case and exactly whenever the percentile falls in
@@ -30,10 +46,16 @@ double LogHistogram::percentile(double p, double total) const {
 }
 
 void LogHistogram::merge(const LogHistogram& o) {
-  for (std::size_t b = 0; b < bins_.size(); ++b) {
-    bins_[b].weight += o.bins_[b].weight;
-    bins_[b].lo = std::min(bins_[b].lo, o.bins_[b].lo);
-    bins_[b].hi = std::max(bins_[b].hi, o.bins_[b].hi);
+  if (!o.bins_.empty()) {
+    cover(o.first_);
+    cover(o.first_ + static_cast<long>(o.bins_.size()) - 1);
+  }
+  for (std::size_t k = 0; k < o.bins_.size(); ++k) {
+    Bin& d = bins_[static_cast<std::size_t>(o.first_ - first_) + k];
+    const Bin& b = o.bins_[k];
+    d.weight += b.weight;
+    d.lo = std::min(d.lo, b.lo);
+    d.hi = std::max(d.hi, b.hi);
   }
   zero_.weight += o.zero_.weight;
 }

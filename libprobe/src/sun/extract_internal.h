@@ -4,7 +4,9 @@
 #include "probe/core/layout.h"
 #include "probe/core/math.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace probe::extract_detail {
@@ -18,8 +20,30 @@ int segment_index(double azimuth_deg, double elevation_deg);
 // Segment of a pixel's representative direction.
 int segment_of(const Vec3& d);
 
-// LuminanceMap::chroma codes: c/y → code and back (0 for c ≤ 0).
-std::uint8_t chroma_code(double c, double y);
+// log2 of a positive normal float to ~1e-4: its exponent plus log2 of the mantissa m ∈ [1, 2)
+// from a quartic for ln m (exact at m = 1, ln 2 at m = 2) times 1/ln 2. Why: std::log2 and
+// lround made the codes 30 % of probe-range's time on a 16k probe, for a result quantised to
+// 1/32 of an octave.
+inline float fast_log2(float x) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const float exponent = static_cast<float>(static_cast<int>((bits >> 23) & 255u) - 127);
+  bits = (bits & 0x7fffffu) | 0x3f800000u;  // mantissa m in [1, 2)
+  float m;
+  std::memcpy(&m, &bits, sizeof m);
+  const float ln_m = -1.7417939f + (2.8212026f + (-1.4699568f + (0.44717955f - 0.056570851f * m) * m) * m) * m;
+  return exponent + 1.44269504f * ln_m;
+}
+
+// LuminanceMap::chroma codes: c/y → code and back (0 for c ≤ 0). Inline and without early
+// returns: the source map codes every kept pixel (a fifth of probe-range's time on a 2k probe).
+inline std::uint8_t chroma_code(double c, double y) {
+  const float ratio = static_cast<float>(c / y);
+  // Below 1/65536 the code is 0 anyway (below 1/16); the test keeps fast_log2 off denormals.
+  const bool coded = y > 0.0 && c > 0.0 && ratio >= 1.0f / 65536.0f;
+  const float code = 128.5f + 32.0f * fast_log2(std::min(ratio, 65536.0f));
+  return coded ? static_cast<std::uint8_t>(std::clamp(code, 0.0f, 255.0f)) : 0;
+}
 double chroma_ratio(std::uint8_t code);
 
 // A set of pixels of one map as a bitmap (16 MB for a 16k × 8k map).

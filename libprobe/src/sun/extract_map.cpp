@@ -32,31 +32,6 @@ int segment_of(const Vec3& d) {
   return segment_index(az, el);
 }
 
-namespace {
-
-// log2 of a positive normal float to ~1e-4: its exponent plus a quartic in the mantissa. Why:
-// std::log2 and lround made the codes 30 % of probe-range's time on a 16k probe, for a result
-// quantised to 1/32 of an octave.
-float fast_log2(float x) {
-  std::uint32_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  const float exponent = static_cast<float>(static_cast<int>((bits >> 23) & 255u) - 127);
-  bits = (bits & 0x7fffffu) | 0x3f800000u;  // mantissa m in [1, 2)
-  float m;
-  std::memcpy(&m, &bits, sizeof m);
-  return exponent - 1.7417939f + (2.8212026f + (-1.4699568f + (0.44717955f - 0.056570851f * m) * m) * m) * m;
-}
-
-}  // namespace
-
-std::uint8_t chroma_code(double c, double y) {
-  if (!(y > 0.0) || !(c > 0.0)) return 0;
-  const float ratio = static_cast<float>(c / y);
-  if (!(ratio >= 1.0f / 65536.0f)) return 0;  // below 1/16 anyway; keeps fast_log2 off denormals
-  const float code = 128.5f + 32.0f * fast_log2(std::min(ratio, 65536.0f));
-  return static_cast<std::uint8_t>(std::clamp(code, 0.0f, 255.0f));
-}
-
 double chroma_ratio(std::uint8_t code) { return code == 0 ? 0.0 : std::exp2((code - 128.0) / 32.0); }
 
 }  // namespace extract_detail
@@ -191,13 +166,22 @@ std::vector<Segment> segment_coefficients(const LuminanceMap& map, const Layout&
   std::vector<LogHistogram> hist(kSegments);
   std::vector<double> omega(map.width);
   for (int j = 0; j < map.height; j += stride) {
-    layout.row_weights(j, omega.data(), nullptr, nullptr);
+    double uniform = 0.0, up = 0.0, down = 0.0;
+    const bool same = layout.uniform_row_weights(j, &uniform, &up, &down);
+    if (!same) layout.row_weights(j, omega.data(), nullptr, nullptr);
     const std::size_t off = static_cast<std::size_t>(j) * map.width;
+    if (map.sparse) {
+      // Lat-long: the row's segment band and the columns' sectors, the sample's own row.
+      const int band = map.row_segment[j];
+      if (band == kMasked) continue;
+      const float* sample = map.sample_y.data() + static_cast<std::size_t>(j / stride) * map.sample_width;
+      for (int i = 0; i < map.width; i += stride)
+        hist[band + map.column_sector[i]].add(std::max(0.0f, sample[i / stride]), uniform);
+      continue;
+    }
     for (int i = 0; i < map.width; i += stride) {
-      const int s = map.segment(static_cast<std::int64_t>(off + i));
-      const float y = map.sparse ? map.sample_y[static_cast<std::size_t>(j / stride) * map.sample_width + i / stride]
-                                 : map.y[off + i];
-      if (s != kMasked) hist[s].add(std::max(0.0f, y), omega[i]);
+      const int s = map.seg[off + i];
+      if (s != kMasked) hist[s].add(std::max(0.0f, map.y[off + i]), same ? uniform : omega[i]);
     }
   }
   const double k = o.nits_per_unit;

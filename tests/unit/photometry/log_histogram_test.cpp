@@ -65,5 +65,26 @@ TEST(LogHistogram, PercentilesOfKnownWeights) {
   EXPECT_EQ(h.percentile(50.0, 10.0), 7.0);  // 1 + 1 of 10 below it, 5 in it
 }
 
+TEST(LogHistogram, StoredBinsGrowBothWaysAndMergeDisjointRanges) {
+  // Values far apart, the later ones below and above the first, then a merge with a histogram
+  // whose values lie outside both ends: every percentile lands on a bin of one value.
+  LogHistogram a;
+  a.add(1.0, 1.0);
+  a.add(std::ldexp(1.0, -79), 1.0);  // the lowest octave
+  a.add(std::ldexp(1.0, 79), 1.0);   // the highest
+  LogHistogram b;
+  b.add(std::ldexp(1.0, -100), 1.0);  // below the range: bin 0
+  b.add(1e300, 1.0);                  // above it: the last bin
+  a.merge(b);
+  EXPECT_DOUBLE_EQ(a.total_weight(), 5.0);
+  EXPECT_EQ(a.percentile(10.0, 5.0), std::ldexp(1.0, -100));
+  EXPECT_EQ(a.percentile(50.0, 5.0), 1.0);
+  EXPECT_EQ(a.percentile(100.0, 5.0), 1e300);
+  LogHistogram empty;
+  a.merge(empty);
+  EXPECT_DOUBLE_EQ(a.total_weight(), 5.0);
+  EXPECT_EQ(empty.percentile(50.0, 1.0), 0.0);
+}
+
 }  // namespace
 }  // namespace probe

@@ -120,6 +120,31 @@ TEST(SourceMap, TooSmallABudgetIsReported) {
   compare(img, 256, 64, 0);  // one tile: the level rises above the sun's T_min
 }
 
+// The search on luminance alone (probe-range) takes a source's colour from the chroma codes; the
+// search on the image (probe-sun-extract) from the pixels. They must agree to the codes'
+// rounding: 1/64 of an octave (1.1 %) a pixel, plus what the fill's colour adds to the image's
+// figure (the removed light is the pixel less the sky behind it; the sun stands ~10⁴× above it).
+TEST(SourceMap, ColoursFromTheCodesAreTheImages) {
+  for (const double azimuth : {33.0, -120.0}) {
+    const Image img = sunny_sky(1024, azimuth, 25.0);
+    const Layout layout(LayoutKind::kLatLong, img.width(), img.height());
+    const DefectReport d = defects_of(img, layout);
+    LuminanceMap map;
+    luminance_rows(layout, kW, 0, img.height(), img.plane(0), img.plane(1), img.plane(2), &map, true);
+    ExtractOptions o;
+    o.nits_per_unit = kK;
+    const ExtractResult from_codes = analyse_sources(map, layout, kW, d, o);
+    Image copy = img;
+    const ExtractResult from_image = extract_sources(&copy, layout, kW, d, o, false);
+    ASSERT_EQ(from_codes.sources.size(), 1u);
+    ASSERT_EQ(from_image.sources.size(), 1u);
+    const auto& a = from_codes.sources[0].light.rgb_irradiance;
+    const auto& b = from_image.sources[0].light.rgb_irradiance;
+    EXPECT_NEAR(a[2] / a[0], b[2] / b[0], 0.012 * b[2] / b[0]) << azimuth;
+    EXPECT_NEAR(a[1] / a[0], b[1] / b[0], 0.012 * b[1] / b[0]) << azimuth;
+  }
+}
+
 TEST(SourceMap, RealProbesMatchTheDenseMap) {
   for (const std::string& name : {std::string("rooitou_park_1k.hdr"), std::string("venice_sunset_1k.hdr"),
                                    std::string("kiara_1_dawn_1k.hdr"), std::string("lebombo_1k.hdr")}) {

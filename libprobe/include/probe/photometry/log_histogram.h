@@ -10,14 +10,23 @@
 namespace probe {
 
 // 64 bins per octave over 2^−80 … 2^80; each bin keeps its extreme values so that a percentile
-// falling in a bin of one value is exact.
+// falling in a bin of one value is exact. Only the bins between the lowest and the highest value
+// added are stored (with a margin), so that a histogram costs what its values span: an image
+// region spans a few tens of octaves of the 160.
 class LogHistogram {
  public:
   static constexpr int kBinsPerOctave = 64;
   static constexpr int kMinExp = -80, kMaxExp = 80;
   LogHistogram();
   long bin(double l) const;  // −1 for l ≤ 0
-  void add(long b, double l, double omega) { slot(b).add(l, omega); }
+  void add(long b, double l, double omega) {
+    if (b < 0) {
+      zero_.weight += omega;
+      return;
+    }
+    if (static_cast<unsigned long>(b - first_) >= bins_.size()) cover(b);
+    bins_[static_cast<std::size_t>(b - first_)].add(l, omega);
+  }
   void add(double l, double omega) { add(bin(l), l, omega); }
   void merge(const LogHistogram& other);
   // The value below which fraction p/100 of `total` weight lies (total: the weight added,
@@ -35,11 +44,14 @@ class LogHistogram {
       hi = std::max(hi, l);
     }
   };
+  static constexpr long kBins = static_cast<long>(kMaxExp - kMinExp) * kBinsPerOctave;
+  // Extends the bins stored to hold bin b.
+  void cover(long b);
   // Why one array of triples: a pixel touches one bin's weight and both extremes, so they
   // share a cache line (the streaming passes add every pixel of a 16k probe).
-  std::vector<Bin> bins_;
+  std::vector<Bin> bins_;  // bins first_ … first_ + size − 1
+  long first_ = 0;
   Bin zero_;  // the values ≤ 0 (its weight only is read)
-  Bin& slot(long b) { return b < 0 ? zero_ : bins_[static_cast<std::size_t>(b)]; }
 };
 
 // Inline: called for every pixel. l = 2^(E − 1023) · (1 + M / 2^52) for a normal double with
@@ -51,10 +63,9 @@ inline long LogHistogram::bin(double l) const {
   std::uint64_t bits;
   std::memcpy(&bits, &l, sizeof bits);
   const long biased = static_cast<long>(bits >> 52);  // the sign bit is 0: l > 0
-  const long last = static_cast<long>(bins_.size()) - 1;
-  if (biased == 2047) return last;  // +Inf
+  if (biased == 2047) return kBins - 1;  // +Inf
   const long b = (biased - 1023 - kMinExp) * kBinsPerOctave + static_cast<long>((bits >> 46) & 63u);
-  return std::clamp(b, 0L, last);
+  return std::clamp(b, 0L, kBins - 1);
 }
 
 }  // namespace probe

@@ -147,15 +147,18 @@ struct LuminanceMap {
   // map, tile by tile (row-major within each).
   template <class Fn>
   void for_each_kept_pixel(Fn&& fn) const {
+    // segment(p) and lum(p) by the tile's own rows (this visits every kept pixel: all of a 2k map's).
     for (std::size_t t = 0; t < tile_slot.size(); ++t) {
       if (tile_slot[t] < 0) continue;
       const int i0 = static_cast<int>(t % tiles_x) * kTile, j0 = static_cast<int>(t / tiles_x) * kTile;
-      for (int j = j0; j < std::min(height, j0 + kTile); ++j)
-        for (int i = i0; i < std::min(width, i0 + kTile); ++i) {
-          const std::int64_t p = static_cast<std::int64_t>(j) * width + i;
-          const int s = segment(p);
-          if (s != 255) fn(p, s, lum(p));
-        }
+      const float* tile = tile_y.data() + static_cast<std::size_t>(tile_slot[t]) * kTile * kTile;
+      for (int j = j0; j < std::min(height, j0 + kTile); ++j) {
+        const int band = row_segment[j];
+        if (band == 255) continue;
+        const float* row = tile + static_cast<std::size_t>(j - j0) * kTile;
+        for (int i = i0; i < std::min(width, i0 + kTile); ++i)
+          fn(static_cast<std::int64_t>(j) * width + i, band + column_sector[i], row[i - i0]);
+      }
     }
   }
 };
