@@ -32,7 +32,7 @@ int run_extract(Options& o) {
   job.probe.progress = bar.sink();
   const SunExtractResult r = run_sun_extract(job, cli::diagnostics());
   bar.end();
-  const bool stdout_taken = job.output == "-" || job.lights_out == "-";
+  const bool stdout_taken = job.output == "-" || job.lights_out == "-" || job.qa_tsv == "-";
   if (c.json) {
     cli::report_stream(stdout_taken) << json_text(sun_extract_json(job, r)) << "\n";
     return kExitOk;
@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
   app.add_option("input", o.job.input, "Input probe (EXR, HDR, PFM, TIFF, ...; - for stdin)")->required();
   app.add_option("-o,--output", o.job.output, "The cut probe (.exr, .hdr, .pfm, .tif; - for stdout)");
   app.add_option("--lights-out", o.job.lights_out, "The lights document (probe-lights/1 JSON; - for stdout)");
+  app.add_option("--qa-tsv", o.job.qa_tsv,
+                 "Also probe-range's TSV header and row of the input, from this read (- for stdout); written "
+                 "with an error row when the input cannot be read");
   ExtractOptions& e = o.job.extract;
   auto* pf = app.add_option("--peak-factor", e.peak_factor, "Peak threshold: this times the segment's sky level")
                  ->capture_default_str();

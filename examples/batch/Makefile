@@ -3,8 +3,9 @@
 #   make -f examples/batch/Makefile PROBES=DIR OUT=DIR [-j2] [-k]
 #
 # For every probe DIR/NAME.exr, DIR/NAME.hdr or DIR/NAME.pfm it makes, in OUT/NAME/:
-#   range.tsv          the probe's QA row (probe-range --tsv, with its header), collected into OUT/qa.tsv
-#   cut.exr, lights.json       the sun and bright sources cut out (probe-sun-extract)
+#   range.tsv          the probe's QA row (probe-range --tsv's, with its header), collected into OUT/qa.tsv
+#   cut.exr, lights.json       the sun and bright sources cut out (probe-sun-extract, which writes
+#                      the QA row too: one read of the probe for the three)
 #   compensated.json   the lights with the sun compensated against the clear sky (probe-compensate)
 #   reconstructed.json, reconstructed.exr   when DIR/NAME.site exists (probe-reconstruct; the file
 #                      holds its options, one per line, e.g. "--place=Bryansk, Russia",
@@ -71,15 +72,25 @@ all: $(OUT)/qa.tsv $(foreach n,$(names),$(call done_of,$(n)))
 step = mkdir -p $(OUT)/failed && { $(3); }; rc=$$?; if [ $$rc -eq 0 ]; then rm -f $(OUT)/failed/$(1).$(2); \
        else rm -f $@.tmp; echo "$(1): $(2) failed (exit $$rc)" > $(OUT)/failed/$(1).$(2); exit 1; fi
 
-define probe_rules
-# A probe that cannot be read (65, 66) still gets its row, marked "error".
-$(OUT)/$(1)/range.tsv: $(call src,$(1))
-	@mkdir -p $$(@D)
-	$$(call step,$(1),probe-range,probe-range -q $(threads_opt) --tsv $$< > $$@.tmp; rc=$$$$?; { [ $$$$rc -le 1 ] || [ $$$$rc -eq 65 ] || [ $$$$rc -eq 66 ]; } && mv $$@.tmp $$@)
+# probe-sun-extract of probe $(1), with more options $(2).
+extract = probe-sun-extract -q $(threads_opt) $(call src,$(1)) -o $(OUT)/$(1)/cut.exr --lights-out $(OUT)/$(1)/lights.json $(2) > /dev/null
 
-$(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json &: $(call src,$(1))
-	@mkdir -p $$(@D)
-	$$(call step,$(1),probe-sun-extract,probe-sun-extract -q $(threads_opt) $$< -o $(OUT)/$(1)/cut.exr --lights-out $(OUT)/$(1)/lights.json > /dev/null)
+define probe_rules
+# One read makes the QA row, the cut map and the lights (probe-sun-extract --qa-tsv: the row is
+# probe-range --tsv's). A probe that cannot be read (65, 66) still gets its row, marked "error":
+# this rule then succeeds, records the extraction's failure and removes an earlier cut map, and
+# the next fails.
+$(OUT)/$(1)/range.tsv: $(call src,$(1))
+	@mkdir -p $$(@D) $(OUT)/failed
+	$$(call extract,$(1),--qa-tsv $$@.tmp); rc=$$$$?; f=$(OUT)/failed/$(1).probe-sun-extract; \
+	if [ $$$$rc -eq 0 ]; then rm -f $$$$f; elif [ $$$$rc -eq 65 ] || [ $$$$rc -eq 66 ]; then \
+	  echo "$(1): probe-sun-extract failed (exit $$$$rc)" > $$$$f; rm -f $(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json; \
+	else rm -f $$@.tmp; echo "$(1): probe-sun-extract failed (exit $$$$rc)" > $$$$f; exit 1; fi; mv $$@.tmp $$@
+
+# Made with the row: this rule only runs the extraction again when they are missing (the input
+# could not be read, or they were removed).
+$(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json &: $(OUT)/$(1)/range.tsv
+	$$(call step,$(1),probe-sun-extract,{ [ -f $(OUT)/$(1)/cut.exr ] && [ -f $(OUT)/$(1)/lights.json ] && [ ! $(call src,$(1)) -nt $(OUT)/$(1)/cut.exr ]; } || $$(call extract,$(1)))
 
 $(OUT)/$(1)/compensated.json: $(OUT)/$(1)/cut.exr $(OUT)/$(1)/lights.json
 	$$(call step,$(1),probe-compensate,probe-compensate -q $(threads_opt) $(OUT)/$(1)/cut.exr --lights $(OUT)/$(1)/lights.json --lights-out $$@ > /dev/null)

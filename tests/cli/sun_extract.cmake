@@ -32,7 +32,27 @@ cli_test(sun-extract.min-factor-and-nits RC 64 CMD "${X} ${SAMPLE} --min-factor 
   STDERR "--min-factor excludes --min-nits")
 cli_test(sun-extract.radius-and-formula RC 64 CMD "${X} ${SAMPLE} --radius-deg 2 --radius-max-deg 4" STDERR "excludes")
 cli_test(sun-extract.both-to-stdout RC 64 CMD "${X} ${SAMPLE} -o - --lights-out -"
-  STDERR "cannot both use standard output" CHECK "${NO_LEFTOVERS}")
+  STDERR "only one of -o, --lights-out and --qa-tsv can use standard output" CHECK "${NO_LEFTOVERS}")
+cli_test(sun-extract.qa-and-lights-to-stdout RC 64 CMD "${X} ${SAMPLE} --qa-tsv - --lights-out -"
+  STDERR "only one of -o, --lights-out and --qa-tsv can use standard output" CHECK "${NO_LEFTOVERS}")
+# --qa-tsv: probe-range --tsv's lines from the extraction's own read, the same bytes; for an
+# input that cannot be read, the error row (and nothing else written); an unwritable target
+# fails first (73), leaving nothing.
+cli_test(sun-extract.qa-tsv RC 0
+  CMD "${X} -q ${SAMPLE} -o ok.exr --lights-out ok.json --qa-tsv qa.tsv && probe-range -q --tsv ${SAMPLE} > range.tsv"
+  CHECK "cmp qa.tsv range.tsv && test -s ok.exr && test -s ok.json && grep -q '	1:[0-9.]*	sunny	' qa.tsv && ${NO_TEMP}")
+cli_test(sun-extract.qa-tsv-stdout RC 0 CMD "${X} -q ${SAMPLE} --qa-tsv -"
+  STDOUT "^file	layout	size	nits_rule.*
+[^
+]*rooitou_park_1k.hdr	latlong	1024x512	default-179	.*	sunny	-
+$")
+cli_test(sun-extract.qa-tsv-corrupt-input RC 65 SETUP "echo garbage > in.hdr"
+  CMD "${X} in.hdr -o c.exr --lights-out l.json --qa-tsv ok-qa.tsv"
+  STDERR "\"in.hdr\": not a readable image"
+  CHECK "probe-range -q --tsv in.hdr > ok-range.tsv 2> /dev/null
+         cmp ok-qa.tsv ok-range.tsv && grep -q '^in.hdr	-	.*	error	' ok-qa.tsv && ${NO_LEFTOVERS}")
+cli_test(sun-extract.qa-tsv-unwritable RC 73 CMD "${X} ${SAMPLE} -o c.exr --qa-tsv nodir/qa.tsv"
+  STDERR "\"nodir/qa.tsv\": cannot create output" CHECK "${NO_LEFTOVERS}")
 cli_test(sun-extract.min-above-peak RC 64 CMD "${X} ${SAMPLE} --min-factor 30" STDERR "--min-factor must be below --peak-factor")
 cli_test(sun-extract.min-nits-above-peak-nits RC 64 CMD "${X} ${SAMPLE} --peak-nits 1e5 --min-nits 2e5"
   STDERR "--min-nits must be below --peak-nits")

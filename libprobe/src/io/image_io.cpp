@@ -450,6 +450,15 @@ void AtomicOutput::commit() {
   publish();
 }
 
+void write_text(AtomicOutput& out, const std::string& text) {
+  out.write([&](const std::string& file) {
+    FILE* f = std::fopen(file.c_str(), "wb");
+    if (!f) throw IoError(kExitCantCreate, file, std::strerror(errno));
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !ok) throw IoError(kExitIo, file, "write failed");
+  });
+}
+
 AtomicOutput* OutputSet::add(const std::string& target, const std::string& option) {
   if (target.empty()) return nullptr;
   auto out = std::make_unique<AtomicOutput>(target);

@@ -266,15 +266,7 @@ LightsDocument read_lights(const std::string& path) {
   return parse_lights(text, path);
 }
 
-void write_lights(AtomicOutput& out, const LightsDocument& doc) {
-  const std::string text = dump_lights(doc);
-  out.write([&](const std::string& file) {
-    FILE* f = std::fopen(file.c_str(), "wb");
-    if (!f) throw IoError(kExitCantCreate, file, std::strerror(errno));
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (std::fclose(f) != 0 || !ok) throw IoError(kExitIo, file, "write failed");
-  });
-}
+void write_lights(AtomicOutput& out, const LightsDocument& doc) { write_text(out, dump_lights(doc)); }
 
 void write_lights(const std::string& path, const LightsDocument& doc) {
   if (path == "-") {

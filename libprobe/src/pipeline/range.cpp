@@ -67,70 +67,14 @@ std::string verdict(const RangeJob& o, double dr, std::string* why) {
   return "photograph";
 }
 
-// index: the file's place among the inputs (1-based), shown in the progress label.
-Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const Diagnostics& diag) {
+// The report of one probe from its analysis: the JSON object and the table / TSV cells.
+Row report_row(const RangeJob& o, const std::string& path, const Probe& p, const RangeResult& res,
+               const ExtractResult* sources) {
   Row row;
   row.file = path;
-  ProbeOptions po = o.probe;
-  if (po.progress) {
-    const std::size_t slash = path.find_last_of('/');
-    po.progress_label = std::to_string(index) + "/" + std::to_string(o.inputs.size()) + " " +
-                        (path == "-" ? std::string("stdin") : path.substr(slash == std::string::npos ? 0 : slash + 1));
-  }
-  Probe p = open_probe(path, po);
   const Layout& layout = *p.layout;
-  const auto& weights = p.weights;
   const ImageMeta& meta = p.meta;
-  RangeAnalysis analysis(layout, weights, o.plateau_pixels, meta.pixel_type == "half");
-  // The sun : sky ratio needs the sources: SourceMapBuilder keeps, of a lat-long probe, only
-  // the tiles around its bright pixels (other layouts: a luminance map of the whole probe, one
-  // float and three bytes per pixel); --no-sources keeps probe-range a pass of a few strips.
-  // Why no budget from stdin: it cannot be read again if the kept tiles fall short (other
-  // inputs are regular files: open_probe refuses the rest).
-  const bool once_only = path == "-";
-  std::optional<SourceMapBuilder> builder;
-  if (!o.no_sources)
-    builder.emplace(layout, weights, /*chroma=*/true,
-                    once_only ? std::numeric_limits<std::size_t>::max() : kSourceMapBudgetPixels);
-  // The analysis's parts and the map share the cores (each keeps its sums in pixel order).
-  analysis.set_threads(o.threads);
-  stream_probe(&p, [&](int y0, int n, const float* r, const float* g, const float* b) {
-    if (!builder) {
-      analysis.add_rows(y0, n, r, g, b);
-      return;
-    }
-    parallel_for(RangeAnalysis::kParts + 1, 1, o.threads, [&](int t0, int t1) {
-      for (int t = t0; t < t1; ++t) {
-        if (t < RangeAnalysis::kParts) analysis.add_rows_part(t, y0, n, r, g, b);
-        else builder->add_rows(y0, n, r, g, b);
-      }
-    });
-  });
-  settle_nits(&p, o.probe, analysis.horizontal_units(), diag);
   const NitsChoice& nits = p.nits;
-  const RangeResult res = analysis.finish(nits.nits_per_unit);
-  std::optional<ExtractResult> sources;
-  if (builder) {
-    ExtractOptions eo;
-    eo.nits_per_unit = nits.nits_per_unit;
-    eo.threads = o.threads;
-    {
-      const LuminanceMap map = builder->finish();
-      builder.reset();
-      sources = analyse_sources(map, layout, weights, res.defects, eo);
-    }
-    if (sources->map_incomplete) {
-      // More bright tiles than the budget holds, and some below a segment's T_min were
-      // dropped: a second read keeps every tile (exact, at the cost of the read and memory).
-      ProbeOptions again = po;
-      again.progress = Progress{};
-      Probe q = open_probe(path, again);
-      SourceMapBuilder all(layout, weights, /*chroma=*/true, std::numeric_limits<std::size_t>::max());
-      stream_probe(&q, [&](int y0, int n, const float* r, const float* g, const float* b) { all.add_rows(y0, n, r, g, b); });
-      const LuminanceMap map = all.finish();
-      sources = analyse_sources(map, layout, weights, res.defects, eo);
-    }
-  }
   const PixelCensus& census = p.stream->census();
   const DefectReport& d = res.defects;
 
@@ -232,6 +176,79 @@ Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const
   return row;
 }
 
+// index: the file's place among the inputs (1-based), shown in the progress label.
+Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const Diagnostics& diag) {
+  ProbeOptions po = o.probe;
+  if (po.progress) {
+    const std::size_t slash = path.find_last_of('/');
+    po.progress_label = std::to_string(index) + "/" + std::to_string(o.inputs.size()) + " " +
+                        (path == "-" ? std::string("stdin") : path.substr(slash == std::string::npos ? 0 : slash + 1));
+  }
+  Probe p = open_probe(path, po);
+  const Layout& layout = *p.layout;
+  const auto& weights = p.weights;
+  RangeAnalysis analysis(layout, weights, o.plateau_pixels, p.meta.pixel_type == "half");
+  // The sun : sky ratio needs the sources: SourceMapBuilder keeps, of a lat-long probe, only
+  // the tiles around its bright pixels (other layouts: a luminance map of the whole probe, one
+  // float and three bytes per pixel); --no-sources keeps probe-range a pass of a few strips.
+  // Why no budget from stdin: it cannot be read again if the kept tiles fall short (other
+  // inputs are regular files: open_probe refuses the rest).
+  const bool once_only = path == "-";
+  std::optional<SourceMapBuilder> builder;
+  if (!o.no_sources)
+    builder.emplace(layout, weights, /*chroma=*/true,
+                    once_only ? std::numeric_limits<std::size_t>::max() : kSourceMapBudgetPixels);
+  // The analysis's parts and the map share the cores (each keeps its sums in pixel order).
+  analysis.set_threads(o.threads);
+  stream_probe(&p, [&](int y0, int n, const float* r, const float* g, const float* b) {
+    if (!builder) {
+      analysis.add_rows(y0, n, r, g, b);
+      return;
+    }
+    parallel_for(RangeAnalysis::kParts + 1, 1, o.threads, [&](int t0, int t1) {
+      for (int t = t0; t < t1; ++t) {
+        if (t < RangeAnalysis::kParts) analysis.add_rows_part(t, y0, n, r, g, b);
+        else builder->add_rows(y0, n, r, g, b);
+      }
+    });
+  });
+  settle_nits(&p, o.probe, analysis.horizontal_units(), diag);
+  const RangeResult res = analysis.finish(p.nits.nits_per_unit);
+  std::optional<ExtractResult> sources;
+  if (builder) {
+    ExtractOptions eo;
+    eo.nits_per_unit = p.nits.nits_per_unit;
+    eo.threads = o.threads;
+    {
+      const LuminanceMap map = builder->finish();
+      builder.reset();
+      sources = analyse_sources(map, layout, weights, res.defects, eo);
+    }
+    if (sources->map_incomplete) {
+      // More bright tiles than the budget holds, and some below a segment's T_min were
+      // dropped: a second read keeps every tile (exact, at the cost of the read and memory).
+      ProbeOptions again = po;
+      again.progress = Progress{};
+      Probe q = open_probe(path, again);
+      SourceMapBuilder all(layout, weights, /*chroma=*/true, std::numeric_limits<std::size_t>::max());
+      stream_probe(&q, [&](int y0, int n, const float* r, const float* g, const float* b) { all.add_rows(y0, n, r, g, b); });
+      const LuminanceMap map = all.finish();
+      sources = analyse_sources(map, layout, weights, res.defects, eo);
+    }
+  }
+  return report_row(o, path, p, res, sources ? &*sources : nullptr);
+}
+
+std::vector<std::string> error_cells(const std::string& path, const std::string& message) {
+  return {path, "-", "-", "-", "-", "-", "-", "-", "-", "-", "error", message};
+}
+
+std::string tsv_line(const std::vector<std::string>& cells) {
+  std::string line;
+  for (const auto& cell : cells) line += (line.empty() ? "" : "\t") + cell;
+  return line + "\n";
+}
+
 void print_table(std::ostream& os, const std::vector<Row>& rows) {
   std::vector<std::size_t> width(std::size(kColumns));
   for (std::size_t c = 0; c < width.size(); ++c) width[c] = std::string(kColumns[c]).size();
@@ -257,7 +274,7 @@ int run_probe_range(const RangeJob& o, std::ostream& out, const Diagnostics& dia
   std::vector<Row> rows;
   int worst = kExitOk;
   int failed_checks = 0, bad = 0;
-  if (o.tsv) out << [] { std::string h; for (const char* k : kColumns) h += std::string(h.empty() ? "" : "\t") + k; return h; }() << "\n";
+  if (o.tsv) out << range_tsv_header();
   for (std::size_t i = 0; i < o.inputs.size(); ++i) {
     const std::string& path = o.inputs[i];
     Row row;
@@ -269,7 +286,7 @@ int run_probe_range(const RangeJob& o, std::ostream& out, const Diagnostics& dia
       row.exit_code = e.exit_code();
       row.meets = false;
       diag.error(e.what());
-      row.cells = {path, "-", "-", "-", "-", "-", "-", "-", "-", "-", "error", e.what()};
+      row.cells = error_cells(path, e.what());
       row.j = ReportJson{{"file", path}, {"error", e.what()}, {"exit_status", e.exit_code()}};
       ++bad;
       if (worst == kExitOk || worst == kExitCheckFailed) worst = e.exit_code();
@@ -279,11 +296,7 @@ int run_probe_range(const RangeJob& o, std::ostream& out, const Diagnostics& dia
       if (worst == kExitOk) worst = kExitCheckFailed;
     }
     if (o.json) out << json_text(row.j) << "\n";
-    else if (o.tsv) {
-      std::string line;
-      for (const auto& cell : row.cells) line += (line.empty() ? "" : "\t") + cell;
-      out << line << "\n";
-    }
+    else if (o.tsv) out << tsv_line(row.cells);
     rows.push_back(std::move(row));
   }
   if (!o.json && !o.tsv) print_table(out, rows);
@@ -301,5 +314,16 @@ int run_probe_range(const RangeJob& o, std::ostream& out, const Diagnostics& dia
   return worst;
 }
 
+
+std::string range_tsv_header() { return tsv_line(std::vector<std::string>(std::begin(kColumns), std::end(kColumns))); }
+
+std::string range_tsv_line(const std::string& path, const Probe& probe, const RangeResult& range,
+                           const ExtractResult* sources) {
+  return tsv_line(report_row(RangeJob{}, path, probe, range, sources).cells);
+}
+
+std::string range_tsv_error_line(const std::string& path, const std::string& message) {
+  return tsv_line(error_cells(path, message));
+}
 
 }  // namespace probe

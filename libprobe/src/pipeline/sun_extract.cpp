@@ -6,17 +6,20 @@
 #include "probe/core/error.h"
 #include "probe/core/number_format.h"
 #include "probe/io/image_io.h"
+#include "probe/pipeline/range.h"
 
 #include <cmath>
+#include <optional>
 #include <ostream>
 
 namespace probe {
 namespace {
 
 void check_job(const SunExtractJob& job, const Diagnostics& diag) {
-  if (job.output.empty() && job.lights_out.empty()) diag.note("neither -o nor --lights-out: reporting only");
-  if (job.output == "-" && job.lights_out == "-")
-    throw UsageError("-o - and --lights-out - cannot both use standard output");
+  if (job.output.empty() && job.lights_out.empty() && job.qa_tsv.empty())
+    diag.note("neither -o nor --lights-out: reporting only");
+  if ((job.output == "-") + (job.lights_out == "-") + (job.qa_tsv == "-") > 1)
+    throw UsageError("only one of -o, --lights-out and --qa-tsv can use standard output");
   if (!job.output.empty() && job.output != "-" && same_file(job.input, job.output))
     throw UsageError("output is the input file; write the cut map elsewhere", job.output);
   const ExtractOptions& e = job.extract;
@@ -59,33 +62,51 @@ ReportJson light_summary_json(const CutSource& c, double orientation) {
 SunExtractResult run_sun_extract(const SunExtractJob& job, const Diagnostics& diag) {
   check_job(job, diag);
   ExtractOptions e = job.extract;
-  // Both outputs are created now, so an unwritable target fails (73) before the work.
+  // Every output is created now, so an unwritable target fails (73) before the work.
   OutputSet outputs;
+  AtomicOutput* qa_out = outputs.add(job.qa_tsv, "--qa-tsv");
   AtomicOutput* image_out = outputs.add(job.output, "-o");
   AtomicOutput* lights_out = outputs.add(job.lights_out, "--lights-out");
 
-  SunExtractResult r{open_probe(job.input, job.probe), {}, {}, {}, {}};
-  Probe& p = r.probe;
-  // The range analysis (clipping, the horizontal integral --calibrate-lux needs) and the
-  // luminance map run on the strips as they arrive.
-  const bool half_source = p.meta.pixel_type == "half";
-  RangeAnalysis analysis(*p.layout, p.weights, job.plateau_pixels, half_source, /*statistics=*/false);
-  // Lat-long: only the tiles around bright pixels (SourceMapBuilder); when they fall short
-  // the extraction makes the whole map from the image.
-  SourceMapBuilder builder(*p.layout, p.weights, /*chroma=*/false);
-  read_probe(&p, [&](int y0, int n, const float* rr, const float* g, const float* b) {
-    // The defects (the only part without statistics) on one thread, the map on another.
-    parallel_for(2, 1, job.extract.threads, [&](int t0, int t1) {
-      for (int t = t0; t < t1; ++t) {
-        if (t == 0) analysis.add_rows_part(1, y0, n, rr, g, b);
-        else builder.add_rows(y0, n, rr, g, b);
-      }
+  std::optional<Probe> opened;
+  std::optional<RangeAnalysis> analysis;
+  std::optional<SourceMapBuilder> builder;
+  try {
+    opened.emplace(open_probe(job.input, job.probe));
+    Probe& p = *opened;
+    // The range analysis (clipping, the horizontal integral --calibrate-lux needs; with
+    // --qa-tsv its statistics too) and the luminance map run on the strips as they arrive.
+    const bool half_source = p.meta.pixel_type == "half";
+    analysis.emplace(*p.layout, p.weights, job.plateau_pixels, half_source, /*statistics=*/qa_out != nullptr);
+    // Lat-long: only the tiles around bright pixels (SourceMapBuilder); when they fall short
+    // the extraction makes the whole map from the image.
+    builder.emplace(*p.layout, p.weights, /*chroma=*/false);
+    // The statistics, the defects and the map: a part each, on the cores there are.
+    const int first_part = qa_out ? 0 : 1;
+    const int tasks = RangeAnalysis::kParts - first_part + 1;
+    read_probe(&p, [&](int y0, int n, const float* rr, const float* g, const float* b) {
+      parallel_for(tasks, 1, job.extract.threads, [&](int t0, int t1) {
+        for (int t = t0; t < t1; ++t) {
+          if (t + 1 < tasks) analysis->add_rows_part(first_part + t, y0, n, rr, g, b);
+          else builder->add_rows(y0, n, rr, g, b);
+        }
+      });
     });
-  });
-  const LuminanceMap map = builder.finish();
+  } catch (const Error& e) {
+    // The QA row of a file that cannot be read says so, as probe-range's does.
+    if (qa_out) {
+      write_text(*qa_out, range_tsv_header() + range_tsv_error_line(job.input, e.what()));
+      qa_out->commit();
+    }
+    throw;
+  }
+  SunExtractResult r{std::move(*opened), {}, {}, {}, {}};
+  Probe& p = r.probe;
+  const LuminanceMap map = builder->finish();
+  builder.reset();
   report_census(p.path, p.stream->census(), p.image.meta, diag);
-  settle_nits(&p, job.probe, analysis.horizontal_units(), diag);
-  r.range = analysis.finish(p.nits_per_unit());
+  settle_nits(&p, job.probe, analysis->horizontal_units(), diag);
+  r.range = analysis->finish(p.nits_per_unit());
   e.nits_per_unit = p.nits_per_unit();
 
   r.extract = extract_sources(&p.image, *p.layout, p.weights, r.range.defects, e, image_out != nullptr, &map);
@@ -104,6 +125,9 @@ SunExtractResult run_sun_extract(const SunExtractJob& job, const Diagnostics& di
   if (res.sun_sky_ratio > 0.0) details["sun_sky_ratio"] = round_sig6(res.sun_sky_ratio);
   doc.append_history("probe-sun-extract", job.command_line, details);
 
+  // Why the QA row first: each output's time is its writing's, so a batch's rule sees the cut
+  // map and the lights newer than the row made with them (examples/batch/Makefile).
+  if (qa_out) write_text(*qa_out, range_tsv_header() + range_tsv_line(job.input, p, r.range, &res));
   if (image_out) {
     stamp(p, &p.image.meta);
     p.image.meta.lights_json = dump_lights(doc);
@@ -113,7 +137,7 @@ SunExtractResult run_sun_extract(const SunExtractJob& job, const Diagnostics& di
     r.write = write_map(*image_out, job.output, job.input, p.image, rows, job.write, "cut pixels", diag);
   }
   if (lights_out) write_lights(*lights_out, doc);
-  outputs.commit();  // the image first: the lights name it
+  outputs.commit();  // the QA row, then the image, then the lights, which name it
   return r;
 }
 

@@ -94,6 +94,9 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+// Writes text (a lights document, a TSV) into out's temporary; does not commit.
+void write_text(AtomicOutput& out, const std::string& text);
+
 // The outputs of one run, committed all or none (docs/conventions.md): each is created when added,
 // so an unwritable target fails before the work (73); two outputs that are the same file are
 // refused (64); commit() first flushes every temporary to disk, then renames them in the order added,

@@ -4,7 +4,9 @@
 #pragma once
 
 #include "probe/core/diagnostics.h"
+#include "probe/photometry/range.h"
 #include "probe/probe.h"
+#include "probe/sun/extract.h"
 
 #include <iosfwd>
 #include <optional>
@@ -30,5 +32,14 @@ struct RangeJob {
 // reported and counted, and the next one analysed). Returns the exit status: 0, 1 when a probe
 // falls short of the requirement, or the first unreadable file's.
 int run_probe_range(const RangeJob& job, std::ostream& out, const Diagnostics& diag);
+
+// probe-range --tsv's lines, for a tool that analyses a probe in its own read
+// (probe-sun-extract --qa-tsv): the header; the row of `path` from its settled probe, its
+// analysis and, when not null, its source search (else the sun : sky cell is "-"), with the
+// default thresholds; and the row of a file that could not be read. Each ends in a newline.
+std::string range_tsv_header();
+std::string range_tsv_line(const std::string& path, const Probe& probe, const RangeResult& range,
+                           const ExtractResult* sources);
+std::string range_tsv_error_line(const std::string& path, const std::string& message);
 
 }  // namespace probe

@@ -17,6 +17,9 @@ namespace probe {
 
 struct SunExtractJob {
   std::string input, output, lights_out;  // "" = not written, "-" = standard output
+  // --qa-tsv: probe-range --tsv's header and row of the input, from this read ("" = none). When
+  // the input cannot be read, the row says so ("error") and is still written.
+  std::string qa_tsv;
   ProbeOptions probe;
   ExtractOptions extract;
   int plateau_pixels = 4;
