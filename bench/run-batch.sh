@@ -13,9 +13,10 @@
 # runs so that make does all the work):
 #   bare      bench/probe_pass on each file: open, decode, one streaming photometry pass (the
 #             least a tool that reads the file can do), one process per file as make runs them;
-#   qa        make qa.tsv: probe-range on each (the analysis rule);
-#   rules     make qa.tsv and every compensated.json: probe-range, probe-sun-extract and
-#             probe-compensate on each (the analysis, extraction and compensation rules).
+#   qa        make qa.tsv: the analysis rule on each (probe-sun-extract --qa-tsv, which makes
+#             the cut map and the lights in the same read);
+#   rules     make qa.tsv and every compensated.json: the analysis and extraction, then
+#             probe-compensate on each.
 # Reported: wall s and CPU s (user + sys, of make and its children), seconds per probe, and
 # the ratios rules / bare and qa / bare (wall and CPU).
 set -eu
