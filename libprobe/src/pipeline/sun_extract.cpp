@@ -92,10 +92,10 @@ SunExtractResult run_sun_extract(const SunExtractJob& job, const Diagnostics& di
         }
       });
     });
-  } catch (const Error& e) {
+  } catch (const Error& err) {
     // The QA row of a file that cannot be read says so, as probe-range's does.
     if (qa_out) {
-      write_text(*qa_out, range_tsv_header() + range_tsv_error_line(job.input, e.what()));
+      write_text(*qa_out, range_tsv_header() + range_tsv_error_line(job.input, err.what()));
       qa_out->commit();
     }
     throw;
