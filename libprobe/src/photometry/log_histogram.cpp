@@ -21,6 +21,7 @@ void LogHistogram::cover(long b) {
   std::copy(bins_.begin(), bins_.end(), wider.begin() + (first_ - lo));
   bins_ = std::move(wider);
   first_ = lo;
+  stored_ = bins_.size();
 }
 
 // Why: exact sorting would need every pixel in memory (1 GB at 16k); a histogram of 64 bins per

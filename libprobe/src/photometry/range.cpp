@@ -139,7 +139,8 @@ void RangeAnalysis::add_row(int part, int j, const float* r, const float* g, con
     if constexpr (Uniform) {
       if (!(omega[0] > 0.0)) return;
       Region& reg = up[0] > down[0] ? sky_ : ground_;  // same rule as PhotometryPass
-      reg.add_row(w, omega[0], [&](int i) { return w_[0] * r[i] + w_[1] * g[i] + w_[2] * b[i]; });
+      // By value: the pointers and weights then stay in registers across the bins' stores.
+      reg.add_row(w, omega[0], [r, g, b, wt = w_](int i) { return wt[0] * r[i] + wt[1] * g[i] + wt[2] * b[i]; });
     } else {
       for (int i = 0; i < w; ++i) {
         if (at(omega, i) <= 0.0) continue;

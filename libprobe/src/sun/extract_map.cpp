@@ -175,8 +175,8 @@ std::vector<Segment> segment_coefficients(const LuminanceMap& map, const Layout&
       const int band = map.row_segment[j];
       if (band == kMasked) continue;
       const float* sample = map.sample_y.data() + static_cast<std::size_t>(j / stride) * map.sample_width;
-      for (int i = 0; i < map.width; i += stride)
-        hist[band + map.column_sector[i]].add(std::max(0.0f, sample[i / stride]), uniform);
+      for (int k = 0; k < map.sample_width; ++k)
+        hist[band + map.column_sector[k * stride]].add(std::max(0.0f, sample[k]), uniform);
       continue;
     }
     for (int i = 0; i < map.width; i += stride) {

@@ -233,7 +233,6 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
           tile_max = tmax[tile];
         }
         tile_max = std::max(tile_max, yv);
-        if (sample && i % m.sample_stride == 0) sample[i / m.sample_stride] = yv;
       }
       if (summed) {
         sum_l[sg] = seg_l;
@@ -241,6 +240,8 @@ void SourceMapBuilder::add_rows(int y0, int n, const float* r, const float* g, c
       }
     }
     tmax[tile] = tile_max;
+    if (sample)
+      for (int k = 0; k < m.sample_width; ++k) sample[k] = by[static_cast<std::size_t>(k) * m.sample_stride];
     up += row_up;
     down += row_down;
     if (j % T == T - 1 || j == m.height - 1) {

@@ -24,7 +24,7 @@ class LogHistogram {
       zero_.weight += omega;
       return;
     }
-    if (static_cast<unsigned long>(b - first_) >= bins_.size()) cover(b);
+    if (static_cast<unsigned long>(b - first_) >= stored_) cover(b);
     bins_[static_cast<std::size_t>(b - first_)].add(l, omega);
   }
   void add(double l, double omega) { add(bin(l), l, omega); }
@@ -49,8 +49,9 @@ class LogHistogram {
   void cover(long b);
   // Why one array of triples: a pixel touches one bin's weight and both extremes, so they
   // share a cache line (the streaming passes add every pixel of a 16k probe).
-  std::vector<Bin> bins_;  // bins first_ … first_ + size − 1
+  std::vector<Bin> bins_;  // bins first_ … first_ + stored_ − 1
   long first_ = 0;
+  unsigned long stored_ = 0;  // bins_.size(), kept apart: the per-pixel test needs no division
   Bin zero_;  // the values ≤ 0 (its weight only is read)
 };
 
