@@ -5,6 +5,7 @@
 #include "probe/core/math.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -45,6 +46,14 @@ inline std::uint8_t chroma_code(double c, double y) {
   return coded ? static_cast<std::uint8_t>(std::clamp(code, 0.0f, 255.0f)) : 0;
 }
 double chroma_ratio(std::uint8_t code);
+
+// The least luminance a peak can have, for segments' peak thresholds peak_units (pixel units)
+// and a plateau level: a peak is above its segment's threshold or at the plateau.
+inline float lowest_peak(const std::array<float, kSegments>& peak_units, float plateau) {
+  float lowest = plateau;
+  for (float v : peak_units) lowest = std::min(lowest, v);
+  return lowest;
+}
 
 // A set of pixels of one map as a bitmap (16 MB for a 16k × 8k map).
 class PixelSet {

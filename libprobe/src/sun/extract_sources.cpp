@@ -73,7 +73,7 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
     // Only kept tiles can hold a peak (map_covers_search); the sort below fixes the order.
     map.for_each_kept_pixel([&](std::int64_t p, int s, float y) {
       if (is_peak(s, y)) peaks.emplace_back(y, p);
-    });
+    }, lowest_peak(peak_units, plateau));
   }
   std::sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;

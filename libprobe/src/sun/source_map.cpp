@@ -87,9 +87,11 @@ struct SourceMapBuilder::State {
         slot = slots++;
         map.tile_y.resize(static_cast<std::size_t>(slots) * T * T);
         if (chroma) map.tile_chroma.resize(static_cast<std::size_t>(slots) * 2 * T * T);
+        map.slot_peak.resize(static_cast<std::size_t>(slots));
       }
       const std::size_t tile = static_cast<std::size_t>(ty) * tx_n + tx;
       map.tile_slot[tile] = slot;
+      map.slot_peak[static_cast<std::size_t>(slot)] = tile_max[tile];
       const int rows = std::min(T, map.height - ty * T);
       for (int k = 0; k < rows; ++k) {
         const std::size_t src = static_cast<std::size_t>(k) * width + a0;
@@ -281,12 +283,14 @@ bool map_covers_search(const LuminanceMap& map, const std::vector<Segment>& segm
   // Every peak is in a kept tile. The regions are whole when no segment holding a peak has
   // its floor below the level (a segment without a peak has no region, whatever its floor).
   bool whole = true;
-  map.for_each_kept_pixel([&](std::int64_t, int s, float y) {
-    const bool at_plateau = plateau_peaks[s] && y >= plateau;
-    if (!(y > peak_units[s] || at_plateau)) return;
-    const float floor = at_plateau ? std::min(floor_units[s], plateau / 1.5f) : floor_units[s];
-    if (level > floor) whole = false;
-  });
+  map.for_each_kept_pixel(
+      [&](std::int64_t, int s, float y) {
+        const bool at_plateau = plateau_peaks[s] && y >= plateau;
+        if (!(y > peak_units[s] || at_plateau)) return;
+        const float floor = at_plateau ? std::min(floor_units[s], plateau / 1.5f) : floor_units[s];
+        if (level > floor) whole = false;
+      },
+      lowest_peak(peak_units, plateau));
   return whole;
 }
 

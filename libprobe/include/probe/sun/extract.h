@@ -111,6 +111,7 @@ struct LuminanceMap {
   std::vector<std::int32_t> tile_slot;      // per tile (row-major): its slot, −1 when not kept
   std::vector<float> tile_y;                // kTile² per slot, row-major within the tile
   std::vector<std::uint8_t> tile_chroma;    // 2·kTile² per slot
+  std::vector<float> slot_peak;             // per slot: the largest luminance of its tile
   // Every pixel of a tile not kept has a luminance at most `kept_above` (−∞: every tile kept).
   float kept_above = -INFINITY;
   std::vector<std::uint8_t> row_segment;    // lat-long: the segment band of each row (kMasked)
@@ -144,12 +145,13 @@ struct LuminanceMap {
   static std::size_t in_tile_of(int i, int j) { return static_cast<std::size_t>(j % kTile) * kTile + i % kTile; }
   std::size_t in_tile(std::int64_t p) const { return in_tile_of(static_cast<int>(p % width), static_cast<int>(p / width)); }
   // Calls fn(p, segment, luminance) for every unmasked pixel p of the kept tiles of a sparse
-  // map, tile by tile (row-major within each).
+  // map, tile by tile (row-major within each), but for the tiles whose every pixel is below
+  // at_least (the searches for peaks skip most tiles so).
   template <class Fn>
-  void for_each_kept_pixel(Fn&& fn) const {
+  void for_each_kept_pixel(Fn&& fn, float at_least = -INFINITY) const {
     // segment(p) and lum(p) by the tile's own rows (this visits every kept pixel: all of a 2k map's).
     for (std::size_t t = 0; t < tile_slot.size(); ++t) {
-      if (tile_slot[t] < 0) continue;
+      if (tile_slot[t] < 0 || slot_peak[static_cast<std::size_t>(tile_slot[t])] < at_least) continue;
       const int i0 = static_cast<int>(t % tiles_x) * kTile, j0 = static_cast<int>(t / tiles_x) * kTile;
       const float* tile = tile_y.data() + static_cast<std::size_t>(tile_slot[t]) * kTile * kTile;
       for (int j = j0; j < std::min(height, j0 + kTile); ++j) {
