@@ -3,9 +3,11 @@
 
 #include "probe/core/layout.h"
 #include "probe/core/math.h"
+#include "probe/sun/extract.h"
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -47,13 +49,31 @@ inline std::uint8_t chroma_code(double c, double y) {
 }
 double chroma_ratio(std::uint8_t code);
 
-// The least luminance a peak can have, for segments' peak thresholds peak_units (pixel units)
-// and a plateau level: a peak is above its segment's threshold or at the plateau.
-inline float lowest_peak(const std::array<float, kSegments>& peak_units, float plateau) {
-  float lowest = plateau;
-  for (float v : peak_units) lowest = std::min(lowest, v);
-  return lowest;
-}
+// The search's levels in pixel units, shared by find_sources and map_covers_search (which must
+// agree on what a peak is and how far down its region reaches).
+struct SearchLevels {
+  std::array<float, kSegments> peak{};   // T_peak of each segment (∞ where not searched)
+  std::array<float, kSegments> floor{};  // T_min of each segment
+  float plateau = INFINITY;              // plateau_level_units
+  bool lower_hemisphere = false;
+  // A peak: above its segment's T_peak, or at the plateau in a hemisphere searched.
+  bool is_peak(int s, float y) const {
+    return y > peak[s] || (y >= plateau && (s < kSegments / 2 || lower_hemisphere));
+  }
+  // The least luminance a region grown from a peak of segment s takes; a plateau's region (its
+  // peak at the plateau) also takes what stands above 1/1.5 of the plateau.
+  float region_floor(int s, bool plateau_peak) const {
+    return plateau_peak ? std::min(floor[s], plateau / 1.5f) : floor[s];
+  }
+  // Below this no pixel is a peak.
+  float lowest_peak() const {
+    float lowest = plateau;
+    for (float v : peak) lowest = std::min(lowest, v);
+    return lowest;
+  }
+};
+SearchLevels search_levels(const std::vector<Segment>& segments, const DefectReport& defects,
+                           const ExtractOptions& o);
 
 // A set of pixels of one map as a bitmap (16 MB for a 16k × 8k map).
 class PixelSet {

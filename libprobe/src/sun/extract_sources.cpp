@@ -30,30 +30,33 @@ float plateau_level_units(const DefectReport& defects) {
   return static_cast<float>(clip - half_step(clip));
 }
 
-std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& layout,
-                                       const std::vector<Segment>& segments, const DefectReport& defects,
-                                       const ExtractOptions& o) {
+SearchLevels extract_detail::search_levels(const std::vector<Segment>& segments, const DefectReport& defects,
+                                           const ExtractOptions& o) {
+  SearchLevels v;
   const double k = o.nits_per_unit;
   // A clipped plateau (a neutral area at the file's maximum) marks a source however little it
   // stands above its sky: the camera kept only its clip level, which may be a few times the
   // circumsolar sky. Its pixels are peaks in the upper hemisphere whatever T_peak says.
-  const float plateau = plateau_level_units(defects);
-  std::array<float, kSegments> peak_units{}, min_units{};
-  std::array<double, kSegments> cos_radius{};
+  v.plateau = plateau_level_units(defects);
+  v.lower_hemisphere = o.lower_hemisphere;
   for (int s = 0; s < kSegments; ++s) {
     const Segment& g = segments[s];
-    peak_units[s] = g.searched && g.solid_angle_sr > 0.0 ? static_cast<float>(g.peak_threshold_nits / k)
-                                                          : INFINITY;
-    min_units[s] = static_cast<float>(g.min_nits / k);
-    cos_radius[s] = std::cos(g.radius_deg * kDeg);
+    v.peak[s] = g.searched && g.solid_angle_sr > 0.0 ? static_cast<float>(g.peak_threshold_nits / k) : INFINITY;
+    v.floor[s] = static_cast<float>(g.min_nits / k);
   }
+  return v;
+}
+
+std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& layout,
+                                       const std::vector<Segment>& segments, const DefectReport& defects,
+                                       const ExtractOptions& o) {
+  const SearchLevels levels = search_levels(segments, defects, o);
+  std::array<double, kSegments> cos_radius{};
+  for (int s = 0; s < kSegments; ++s) cos_radius[s] = std::cos(segments[s].radius_deg * kDeg);
 
   // Peaks: every pixel above its segment's threshold, brightest first.
   std::vector<std::pair<float, std::int64_t>> peaks;
   std::mutex mutex;
-  auto is_peak = [&](int s, float y) {
-    return y > peak_units[s] || (y >= plateau && (s < kSegments / 2 || o.lower_hemisphere));
-  };
   if (!map.sparse) {
     parallel_row_strips(map.height, o.threads, [&](int j0, int j1) {
       std::vector<std::pair<float, std::int64_t>> local;
@@ -63,7 +66,7 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
           const int s = map.seg[off + i];
           if (s == kMasked) continue;
           const float y = map.y[off + i];
-          if (is_peak(s, y)) local.emplace_back(y, off + i);
+          if (levels.is_peak(s, y)) local.emplace_back(y, off + i);
         }
       }
       std::lock_guard<std::mutex> lock(mutex);
@@ -72,8 +75,8 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
   } else {
     // Only kept tiles can hold a peak (map_covers_search); the sort below fixes the order.
     map.for_each_kept_pixel([&](std::int64_t p, int s, float y) {
-      if (is_peak(s, y)) peaks.emplace_back(y, p);
-    }, lowest_peak(peak_units, plateau));
+      if (levels.is_peak(s, y)) peaks.emplace_back(y, p);
+    }, levels.lowest_peak());
   }
   std::sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
@@ -90,11 +93,11 @@ std::vector<SourceRegion> find_sources(const LuminanceMap& map, const Layout& la
     r.peak_y = static_cast<int>(p / map.width);
     r.segment = map.segment(p);
     const bool upper = r.segment < kSegments / 2;
-    r.plateau = value >= plateau;
+    r.plateau = value >= levels.plateau;
     // Why 1/1.5 of the clip level for a plateau: the pixels the disc covers in part (its rim, the
     // lens's bloom) lie between the sky and the clip; the cut's shrink (kShrink in
     // extract_cut.cpp) then gives back to the map whatever does not stand out of the ring.
-    const float floor_units = r.plateau ? std::min(min_units[r.segment], plateau / 1.5f) : min_units[r.segment];
+    const float floor_units = levels.region_floor(r.segment, r.plateau);
     const double cos_r = cos_radius[r.segment];
     Vec3 peak_dir;
     layout.pixel_direction(r.peak_x, r.peak_y, &peak_dir);

@@ -265,32 +265,18 @@ bool map_covers_search(const LuminanceMap& map, const std::vector<Segment>& segm
                        const ExtractOptions& o) {
   if (!map.sparse || map.kept_above == -INFINITY) return true;
   const float level = map.kept_above;  // every pixel of a tile not kept is at most this
-  // find_sources' peaks (extract_sources.cpp): above a segment's T_peak, or at the plateau in
-  // the hemispheres searched; a region grown from a peak of segment s takes the pixels above
-  // s's T_min (a plateau's region: also above 1/1.5 of the plateau level).
-  const float plateau = plateau_level_units(defects);
-  std::array<float, kSegments> peak_units{}, floor_units{};
-  std::array<bool, kSegments> plateau_peaks{};
-  for (int s = 0; s < kSegments; ++s) {
-    const Segment& g = segments[s];
-    peak_units[s] = g.searched && g.solid_angle_sr > 0.0 ? static_cast<float>(g.peak_threshold_nits / o.nits_per_unit)
-                                                          : INFINITY;
-    plateau_peaks[s] = std::isfinite(plateau) && (s < kSegments / 2 || o.lower_hemisphere);
-    floor_units[s] = static_cast<float>(g.min_nits / o.nits_per_unit);
-    // A peak could lie in a tile not kept: the peaks themselves are unknown.
-    if (level > peak_units[s] || (plateau_peaks[s] && level >= plateau)) return false;
-  }
+  const SearchLevels levels = search_levels(segments, defects, o);
+  // A peak could lie in a tile not kept: the peaks themselves are unknown.
+  for (int s = 0; s < kSegments; ++s)
+    if (levels.is_peak(s, level)) return false;
   // Every peak is in a kept tile. The regions are whole when no segment holding a peak has
   // its floor below the level (a segment without a peak has no region, whatever its floor).
   bool whole = true;
   map.for_each_kept_pixel(
       [&](std::int64_t, int s, float y) {
-        const bool at_plateau = plateau_peaks[s] && y >= plateau;
-        if (!(y > peak_units[s] || at_plateau)) return;
-        const float floor = at_plateau ? std::min(floor_units[s], plateau / 1.5f) : floor_units[s];
-        if (level > floor) whole = false;
+        if (levels.is_peak(s, y) && level > levels.region_floor(s, y >= levels.plateau)) whole = false;
       },
-      lowest_peak(peak_units, plateau));
+      levels.lowest_peak());
   return whole;
 }
 
