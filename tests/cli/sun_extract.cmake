@@ -120,9 +120,17 @@ cli_test(sun-extract.lossless-input-patched RC 0
 cli_test(sun-extract.tiled-input-written-whole RC 0
   CMD "${SKY_DWAB} && oiiotool in.exr --tile 64 64 --compression piz -o in.tiled.exr && ${X} --json in.tiled.exr -o ok.exr"
   STDOUT "\"output_write\":\"whole\",\"output_write_reason\":\"the input is tiled, not scanline\",\"output_compression\":\"piz\"")
-cli_test(sun-extract.hdr-output-whole RC 0
-  CMD "${X} --json ${SAMPLE} -o ok.hdr"
-  STDOUT "\"output_write\":\"whole\",\"output_write_reason\":\"the output is not EXR\",\"output_compression\":\"\"")
+# An .hdr input written as .hdr: its scanlines copied but those with cut pixels, so the cut map
+# holds exactly the pixels of a whole write (probe-convert to float EXR, then compared).
+cli_test(sun-extract.hdr-output-patched RC 0
+  CMD "${X} -v --json ${SAMPLE} -o ok.hdr"
+  STDOUT "\"output_write\":\"patched\",\"output_write_reason\":\"\",\"output_compression\":\"\""
+  STDERR "the input's scanlines copied, only those with cut pixels re-encoded"
+  CHECK "${X} -q ${SAMPLE} -o ok.whole.pfm > /dev/null && probe-convert -q ok.hdr -o ok.a.pfm && probe-convert -q ok.whole.pfm -o ok.b.hdr && probe-convert -q ok.b.hdr -o ok.b.pfm && cmp ok.a.pfm ok.b.pfm")
+cli_test(sun-extract.exr-to-hdr-output-whole RC 0
+  CMD "${SKY_DWAB} && ${X} -v --json in.exr -o ok.hdr"
+  STDOUT "\"output_write\":\"whole\",\"output_write_reason\":\"the input is not RGBE\",\"output_compression\":\"\""
+  STDERR "the whole image written \\(the input is not RGBE\\)")
 # Another layout, straight from probe-sky: the sun at a cube corner, seen by three faces (faces
 # of 256: a quarter pixel is 0.088° at a face's centre, less at its corners).
 cli_test(sun-extract.sky-cube-corner RC 0

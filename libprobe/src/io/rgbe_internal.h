@@ -52,23 +52,30 @@ inline float encodable(float v) {
   return std::min(v, kMaxEncodable);
 }
 
-// As Radiance's setcolr: shared exponent of the largest channel, mantissas truncated
-// (bit-identical to it for every value below 2^127, checked on 2·10^7 random pixels).
+// As Radiance's setcolr: shared exponent of the largest channel, mantissas truncated.
+// setcolr computes frexp(d, &e)·256/d in double, which is exactly 2^(8−e); here the exponent is
+// read from the float's bits (d > 1e-32 is a normal float, so frexp's e is its biased exponent
+// − 126) and the channels are scaled in float, exact for a power of two (tests/unit/io/rgbe_test:
+// bit-identical to setcolr's formula on random and edge values).
 inline void float_to_rgbe(float r, float g, float b, std::uint8_t out[4]) {
   r = encodable(r);
   g = encodable(g);
   b = encodable(b);
-  const double d = std::max({r, g, b});
-  if (d <= 1e-32) {
+  const float d = std::max({r, g, b});
+  if (static_cast<double>(d) <= 1e-32) {
     out[0] = out[1] = out[2] = out[3] = 0;
     return;
   }
-  int e = 0;
-  const double scale = std::frexp(d, &e) * 256.0 / d;  // exactly 2^(8−e)
+  std::uint32_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  const std::uint32_t biased = bits >> 23;  // 21 … 253 for 1e-32 < d < 2^127
+  const std::uint32_t scale_bits = (261 - biased) << 23;  // 2^(8 − e), e = biased − 126
+  float scale;
+  std::memcpy(&scale, &scale_bits, sizeof scale);
   out[0] = static_cast<std::uint8_t>(r * scale);
   out[1] = static_cast<std::uint8_t>(g * scale);
   out[2] = static_cast<std::uint8_t>(b * scale);
-  out[3] = static_cast<std::uint8_t>(e + 128);
+  out[3] = static_cast<std::uint8_t>(biased + 2);  // e + 128
 }
 
 // ---- scanline run-length coding (rgbe_rle.cpp)
@@ -86,11 +93,18 @@ struct ScanOutcome {
 // the slack both need).
 ScanOutcome decode_scanline(const std::uint8_t* p, std::size_t n, int width, std::uint8_t* planes);
 
+// As decode_scanline, but a new-style scanline is only walked, not decoded (planes are then
+// untouched): for finding where scanlines end.
+ScanOutcome scanline_extent(const std::uint8_t* p, std::size_t n, int width, std::uint8_t* planes);
+
 // Appends one channel of a new-style scanline, choosing runs as Radiance's fwritecolrs does:
 // runs of ≥ kMinRun become run chunks, a lone short run just before one too, the rest literals.
 void encode_channel(const std::uint8_t* v, int width, std::vector<std::uint8_t>& out);
 
 // ---- file access (rgbe_reader.cpp)
+
+// What set_rgbe_threads asked for (0: one per core).
+int rgbe_threads();
 
 class FileDescriptor {
  public:

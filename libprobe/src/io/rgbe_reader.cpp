@@ -66,10 +66,7 @@ constexpr std::size_t kMaxRoundBytes = std::size_t{16} << 20;
 
 std::atomic<int> g_threads{0};  // set_rgbe_threads
 
-bool may_use_second_thread() {
-  const int threads = g_threads.load(std::memory_order_relaxed);
-  return threads >= 2 || (threads == 0 && worker_count(0) >= 2);
-}
+bool may_use_second_thread() { return worker_count(rgbe_threads()) >= 2; }
 
 class RgbeSource final : public RowSource {
  public:
@@ -266,5 +263,7 @@ std::unique_ptr<RowSource> open_rgbe(const std::string& path) {
 }
 
 void set_rgbe_threads(int threads) { g_threads.store(std::max(threads, 0)); }
+
+int rgbe_detail::rgbe_threads() { return g_threads.load(std::memory_order_relaxed); }
 
 }  // namespace probe

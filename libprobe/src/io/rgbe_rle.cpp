@@ -196,6 +196,28 @@ ScanOutcome decode_scanline(const std::uint8_t* p, std::size_t n, int width,
   return decode_old_style(p, n, width, planes);
 }
 
+ScanOutcome scanline_extent(const std::uint8_t* p, std::size_t n, int width, std::uint8_t* planes) {
+  if (n < 4) return need_more();
+  if (!(p[0] == 2 && p[1] == 2 && (p[2] & 0x80) == 0)) return decode_old_style(p, n, width, planes);
+  if (((p[2] << 8) | p[3]) != width) return bad("its RLE length does not match the width");
+  // decode_new_style's walk and checks, without the copies.
+  std::size_t i = 4;
+  for (int c = 0; c < 4; ++c) {
+    int x = 0;
+    while (x < width) {
+      if (i >= n) return need_more();
+      const int code = p[i++];
+      const int count = code > 128 ? code - 128 : code;
+      if (count > width - x) return bad(code > 128 ? "a run overflows the scanline" : "a literal span overflows the scanline");
+      const std::size_t bytes = code > 128 ? 1 : std::size_t(code);
+      if (n - i < bytes) return need_more();
+      i += bytes;
+      x += count;
+    }
+  }
+  return {ScanStatus::kOk, i, true, ""};
+}
+
 void encode_channel(const std::uint8_t* v, int width, std::vector<std::uint8_t>& out) {
   int j = 0;
   while (j < width) {

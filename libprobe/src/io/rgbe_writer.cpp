@@ -1,11 +1,14 @@
-// The Radiance RGBE writer (rgbe.h): header, then one scanline a row, run-length encoded as
-// Radiance's fwritecolrs does.
+// The Radiance RGBE writers (rgbe.h): header, then one scanline a row, run-length encoded as
+// Radiance's fwritecolrs does; whole (rows encoded on every core), or patched (the source's
+// scanlines copied, only the changed rows encoded).
 #include "io/rgbe_internal.h"
 
 #include "probe/core/error.h"
 #include "probe/core/number_format.h"
 #include "probe/io/rgbe.h"
 #include "probe/version.h"
+
+#include "core/parallel.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -77,30 +80,129 @@ struct FileCloser {
     if (f) std::fclose(f);
   }
 };
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+File create(const std::string& path) {
+  File f(std::fopen(path.c_str(), "wb"));
+  if (!f) throw IoError(kExitCantCreate, path, std::strerror(errno));
+  return f;
+}
 
 void write_or_throw(std::FILE* f, const void* data, std::size_t n, const std::string& path) {
   if (n > 0 && std::fwrite(data, 1, n, f) != n)
     throw IoError(kExitIo, path, std::string("write failed: ") + std::strerror(errno));
 }
 
-}  // namespace
-
-void write_rgbe(const std::string& path, const Image& img) {
-  if (img.width() <= 0 || img.height() <= 0)
-    throw Error(kExitInternal, path, "cannot write an empty image as RGBE");
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw IoError(kExitCantCreate, path, std::strerror(errno));
-  const std::string header = make_header(img);
-  write_or_throw(f.get(), header.data(), header.size(), path);
-  std::vector<std::uint8_t> planes(4 * std::size_t(img.width()));
-  std::vector<std::uint8_t> scanline;
-  for (int y = 0; y < img.height(); ++y) {
-    encode_row(img, y, planes, scanline);
-    write_or_throw(f.get(), scanline.data(), scanline.size(), path);
-  }
+void close_or_throw(File f, const std::string& path) {
   const bool failed = std::ferror(f.get()) != 0;
   if (std::fclose(f.release()) != 0 || failed)
     throw IoError(kExitIo, path, std::string("write failed: ") + std::strerror(errno));
+}
+
+void check_size(const Image& img, const std::string& path) {
+  if (img.width() <= 0 || img.height() <= 0)
+    throw Error(kExitInternal, path, "cannot write an empty image as RGBE");
+}
+
+}  // namespace
+
+void write_rgbe(const std::string& path, const Image& img) {
+  check_size(img, path);
+  File f = create(path);
+  const std::string header = make_header(img);
+  write_or_throw(f.get(), header.data(), header.size(), path);
+  const int w = img.width(), h = img.height();
+  // Why rounds: each round's rows are encoded on every core (encoding is ~4× the time of
+  // writing the bytes), then written in order; ~2^20 pixels a round (~4 MB of scanlines) keeps
+  // the buffers small whatever the size. Tasks of ~2^16 pixels hand the rows out evenly.
+  constexpr std::size_t kRoundPixels = std::size_t{1} << 20;
+  constexpr std::size_t kTaskPixels = std::size_t{1} << 16;
+  const int round = static_cast<int>(std::clamp<std::size_t>(kRoundPixels / w, 1, h));
+  const int task = static_cast<int>(std::max<std::size_t>(1, kTaskPixels / w));
+  const bool small = img.pixel_count() < kRoundPixels / 4;  // a thread costs more than it saves
+  const int threads = small ? 1 : rgbe_threads();
+  std::vector<std::vector<std::uint8_t>> scanlines(static_cast<std::size_t>(round));
+  for (int y0 = 0; y0 < h; y0 += round) {
+    const int n = std::min(round, h - y0);
+    parallel_for(n, task, threads, [&](int begin, int end) {
+      std::vector<std::uint8_t> planes(4 * std::size_t(w));
+      for (int i = begin; i < end; ++i) encode_row(img, y0 + i, planes, scanlines[i]);
+    });
+    for (int i = 0; i < n; ++i) write_or_throw(f.get(), scanlines[i].data(), scanlines[i].size(), path);
+  }
+  close_or_throw(std::move(f), path);
+}
+
+bool write_rgbe_patched(const std::string& path, const std::string& source, const Image& img,
+                        const std::vector<int>& changed_rows, std::string* why_not) {
+  auto refuse = [&](const std::string& why) {
+    if (why_not) *why_not = why;
+    return false;
+  };
+  check_size(img, path);
+  const int w = img.width(), h = img.height();
+  // Why give up rather than throw on the source: it was read whole before (open_rgbe), so one
+  // that no longer reads the same has changed since; the caller then writes the whole image.
+  std::unique_ptr<FileDescriptor> fd;
+  std::unique_ptr<ChunkReader> in;
+  try {
+    fd = std::make_unique<FileDescriptor>(open_for_reading(source));
+    in = std::make_unique<ChunkReader>(fd->get(), source);
+    ImageMeta meta;
+    const Resolution res = read_header(*in, meta, source);
+    if (res.bottom_up) return refuse("the input's scanlines are stored bottom-up (+Y)");
+    if (res.width != w || res.height != h) return refuse("the input's size differs from the image's");
+  } catch (const Error& e) {
+    return refuse(std::string("the input no longer reads: ") + e.what());
+  }
+  std::vector<char> changed(static_cast<std::size_t>(h), 0);
+  for (int y : changed_rows)
+    if (y >= 0 && y < h) changed[y] = 1;
+
+  File f = create(path);
+  auto give_up = [&](int y, const std::string& problem) {
+    f.reset();
+    std::remove(path.c_str());  // having written nothing
+    return refuse("the input's row " + std::to_string(y) + " no longer reads: " + problem);
+  };
+  const std::string header = make_header(img);
+  write_or_throw(f.get(), header.data(), header.size(), path);
+  // Why spans: the unchanged scanlines go out as they lie in the reader's window, ~8 MiB a
+  // write, found by walking their run-length records (not decoding them).
+  std::size_t pending = 0;  // bytes at in->data(): whole unchanged scanlines, not yet written
+  auto flush = [&] {
+    write_or_throw(f.get(), in->data(), pending, path);
+    in->consume(pending);
+    pending = 0;
+  };
+  const std::size_t sane = 8 * std::size_t(w) + 16;  // enough for any sane scanline
+  std::vector<std::uint8_t> planes(4 * std::size_t(w) + kSlack), scanline;
+  for (int y = 0; y < h; ++y) {
+    if (in->avail() - pending < sane && !in->at_eof()) {
+      flush();
+      in->fill(sane);
+    }
+    ScanOutcome o;
+    for (;;) {
+      o = scanline_extent(in->data() + pending, in->avail() - pending, w, planes.data());
+      if (o.status == ScanStatus::kOk) break;
+      if (o.status == ScanStatus::kBad) return give_up(y, o.problem);
+      if (in->at_eof()) return give_up(y, "the file ends inside it");
+      flush();
+      in->fill(std::max(2 * in->avail(), sane));
+    }
+    if (!changed[y]) {
+      pending += o.used;
+      continue;
+    }
+    flush();
+    in->consume(o.used);
+    encode_row(img, y, planes, scanline);
+    write_or_throw(f.get(), scanline.data(), scanline.size(), path);
+  }
+  flush();
+  close_or_throw(std::move(f), path);
+  return true;
 }
 
 }  // namespace probe

@@ -38,6 +38,21 @@ TEST_F(MapWriteTest, AnExactEXRInputIsPatched) {
   EXPECT_FLOAT_EQ(read_image(path("out.exr"), ReadOptions{}).plane(0)[3], 2.0f);
 }
 
+TEST_F(MapWriteTest, AnRgbeInputIsPatchedIntoRgbe) {
+  std::string exr;
+  const Image exr_img = input(&exr);
+  const std::string in = path("in.hdr");
+  write_image(in, exr_img, WriteOptions{});
+  const Image img = read_image(in, ReadOptions{});
+  MapWrite w = write("out.hdr", in, img, MapWriteOptions{});
+  EXPECT_EQ(w.mode, "patched");
+  EXPECT_EQ(w.compression, "");
+  EXPECT_NEAR(read_image(path("out.hdr"), ReadOptions{}).plane(0)[3], 2.0f, 2.0f / 256);  // RGBE's quantum
+  w = write("out.pfm", in, img, MapWriteOptions{});
+  EXPECT_EQ(w.mode, "whole");
+  EXPECT_EQ(w.reason, "the output is neither EXR nor RGBE");
+}
+
 TEST_F(MapWriteTest, WrittenWholeAndSaysWhy) {
   std::string in;
   const Image img = input(&in);
@@ -49,7 +64,7 @@ TEST_F(MapWriteTest, WrittenWholeAndSaysWhy) {
   EXPECT_EQ(read_image(path("float.exr"), ReadOptions{}).meta.pixel_type, "float");
   w = write("out.hdr", in, img, MapWriteOptions{});
   EXPECT_EQ(w.mode, "whole");
-  EXPECT_EQ(w.reason, "the output is not EXR");
+  EXPECT_EQ(w.reason, "the input is not RGBE");
   EXPECT_EQ(w.compression, "");
   w = write("stdin.exr", "-", img, MapWriteOptions{});
   EXPECT_EQ(w.reason, "the input is standard input");

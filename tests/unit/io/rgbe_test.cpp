@@ -1,5 +1,7 @@
 #include "probe/io/rgbe.h"
 
+#include "io/rgbe_internal.h"
+
 #include "probe/core/error.h"
 
 #include "shared_probe.h"
@@ -17,6 +19,7 @@
 #include <iterator>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace probe {
@@ -503,6 +506,163 @@ TEST_F(Rgbe, ReadsTheRooitouParkProbe) {
   // is 0.2–0.4 % below Radiance's (½ of a mantissa of 128…255), so ours is up to 0.5 % above.
   EXPECT_GE(lum_max, 64889.8);
   EXPECT_LE(lum_max, 64889.8 * 1.005);
+}
+
+// Radiance's setcolr (src/common/color.c), as it is written there: frexp and double.
+void radiance_setcolr(float r, float g, float b, std::uint8_t out[4]) {
+  double d = std::max({r, g, b});
+  if (d <= 1e-32) {
+    out[0] = out[1] = out[2] = out[3] = 0;
+    return;
+  }
+  int e = 0;
+  d = std::frexp(d, &e) * 256.0 / d;
+  out[0] = static_cast<std::uint8_t>(r * d);
+  out[1] = static_cast<std::uint8_t>(g * d);
+  out[2] = static_cast<std::uint8_t>(b * d);
+  out[3] = static_cast<std::uint8_t>(e + 128);
+}
+
+// The encoder reads the exponent from the float's bits and scales in float; it must give
+// setcolr's bytes for every encodable pixel: random ones over the whole range, and the edges
+// (powers of two and their neighbours, the 1e-32 floor, the largest encodable value).
+TEST_F(Rgbe, FloatToRgbeIsRadiancesSetcolr) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> exponent(-33.0, 38.2);
+  std::uniform_real_distribution<double> ratio(0.0, 1.0);
+  std::vector<float> maxima;
+  for (int i = 0; i < 2000000; ++i) maxima.push_back(static_cast<float>(std::pow(10.0, exponent(rng))));
+  for (int k = -106; k <= 126; ++k) {
+    const float p = std::ldexp(1.0f, k);
+    maxima.insert(maxima.end(), {p, std::nextafter(p, 0.0f), std::nextafter(p, INFINITY)});
+  }
+  const float floor32 = 1e-32f;
+  maxima.insert(maxima.end(), {floor32, std::nextafter(floor32, 0.0f), std::nextafter(floor32, 1.0f),
+                               rgbe_detail::kMaxEncodable});
+  for (float mx : maxima) {
+    if (mx > rgbe_detail::kMaxEncodable) continue;  // clamped first, then encoded: covered below
+    const float r = mx, g = static_cast<float>(mx * ratio(rng)), b = static_cast<float>(mx * ratio(rng) * 1e-3);
+    for (const auto& [x, y, z] : {std::tuple{r, g, b}, std::tuple{g, r, b}, std::tuple{b, g, r}}) {
+      std::uint8_t ours[4], theirs[4];
+      rgbe_detail::float_to_rgbe(x, y, z, ours);
+      radiance_setcolr(x, y, z, theirs);
+      ASSERT_TRUE(std::equal(ours, ours + 4, theirs)) << x << " " << y << " " << z;
+    }
+  }
+}
+
+Image textured_image(int w, int h) {
+  Image img(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) img.at(c, x, y) = float((x / 16 % 3 == c ? 50.0 : 1.0) * (1 + (x / 5 + y) % 7));
+  return img;
+}
+
+// Large images are encoded on several threads: the bytes must not depend on it.
+TEST_F(Rgbe, WholeWritesAreTheSameOnAnyThreadCount) {
+  const Image img = textured_image(2048, 700);  // > 2^18 pixels (threaded), two rounds of rows
+  set_rgbe_threads(1);
+  write_rgbe(path("one.hdr"), img);
+  set_rgbe_threads(2);
+  write_rgbe(path("two.hdr"), img);
+  set_rgbe_threads(0);
+  EXPECT_EQ(read_file_bytes(path("one.hdr")), read_file_bytes(path("two.hdr")));
+  expect_within_rgbe_quantum(img, read_rgbe(path("two.hdr")));
+}
+
+// A patched write copies every unchanged scanline as stored (here flat, which the whole writer
+// would run-length encode) and encodes only the changed rows.
+TEST_F(Rgbe, PatchedWritesCopyTheUnchangedScanlines) {
+  const int w = 40, h = 4;
+  Bytes b = header("-Y 4 +X 40");
+  std::vector<Bytes> rows(h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) append(rows[y], {std::uint8_t(128 + x), std::uint8_t(y), 7, 130});
+    append(b, rows[y]);
+  }
+  const std::string in = write_bytes("in.hdr", b);
+  Image img = read_rgbe(in);
+  for (int x = 0; x < w; ++x) img.at(0, x, 2) = 0.25f;  // row 2 changed
+  std::string why;
+  ASSERT_TRUE(write_rgbe_patched(path("out.hdr"), in, img, {2}, &why)) << why;
+  const Bytes out = read_file_bytes(path("out.hdr"));
+  write_rgbe(path("whole.hdr"), img);
+  const Bytes whole = read_file_bytes(path("whole.hdr"));
+  const Image back = read_rgbe(path("out.hdr"));
+  const Image source = read_rgbe(in);
+  for (int y : {0, 1, 3})
+    for (int c = 0; c < 3; ++c)
+      for (int x = 0; x < w; ++x) ASSERT_EQ(back.at(c, x, y), source.at(c, x, y)) << "row " << y;
+  for (int x = 0; x < w; ++x) EXPECT_NEAR(back.at(0, x, 2), 0.25f, 0.25f / 256) << x;
+  // The copied rows are the source's own bytes, in order, after the new header.
+  auto find = [](const Bytes& hay, const Bytes& needle) {
+    return std::search(hay.begin(), hay.end(), needle.begin(), needle.end()) - hay.begin();
+  };
+  const auto at0 = find(out, rows[0]);
+  ASSERT_LT(static_cast<std::size_t>(at0), out.size());
+  EXPECT_EQ(find(out, rows[1]), at0 + 4 * w);
+  EXPECT_EQ(Bytes(out.begin(), out.begin() + at0), Bytes(whole.begin(), whole.begin() + at0));  // header
+  EXPECT_EQ(Bytes(out.end() - 4 * w, out.end()), rows[3]);
+  EXPECT_LT(out.size(), b.size());  // row 2 now run-length encoded
+}
+
+TEST_F(Rgbe, PatchedWritesDeclineWhatTheyCannotCopy) {
+  const Image img = textured_image(64, 8);
+  const std::string in = path("in.hdr");
+  write_rgbe(in, img);
+  std::string why;
+  // Another size.
+  EXPECT_FALSE(write_rgbe_patched(path("o1.hdr"), in, textured_image(64, 9), {0}, &why));
+  EXPECT_EQ(why, "the input's size differs from the image's");
+  EXPECT_FALSE(fs::exists(path("o1.hdr")));
+  // Bottom-up scanlines.
+  Bytes up = header("+Y 3 +X 2");
+  append(up, {200, 0, 0, 129, 201, 0, 0, 129, 150, 0, 0, 129, 151, 0, 0, 129, 128, 0, 0, 129, 129, 0, 0, 129});
+  const std::string up_file = write_bytes("up.hdr", up);
+  EXPECT_FALSE(write_rgbe_patched(path("o2.hdr"), up_file, read_rgbe(up_file), {0}, &why));
+  EXPECT_EQ(why, "the input's scanlines are stored bottom-up (+Y)");
+  EXPECT_FALSE(fs::exists(path("o2.hdr")));
+  // A source truncated since it was read: nothing is left behind.
+  Bytes cut = read_file_bytes(in);
+  cut.resize(cut.size() - 10);
+  write_bytes("in.hdr", cut);
+  EXPECT_FALSE(write_rgbe_patched(path("o3.hdr"), in, img, {0}, &why));
+  EXPECT_NE(why.find("the input's row 7 no longer reads"), std::string::npos) << why;
+  EXPECT_FALSE(fs::exists(path("o3.hdr")));
+  // A source that is gone.
+  fs::remove(in);
+  EXPECT_FALSE(write_rgbe_patched(path("o4.hdr"), in, img, {0}, &why));
+  EXPECT_NE(why.find("the input no longer reads"), std::string::npos) << why;
+  EXPECT_FALSE(fs::exists(path("o4.hdr")));
+}
+
+// The patched writer finds scanline ends by walking the records; on any bytes, valid or not, it
+// must agree with the decoder on the outcome and the length.
+TEST_F(Rgbe, ScanlineExtentAgreesWithTheDecoder) {
+  const int w = 64;
+  const Image img = textured_image(w, 3);
+  write_rgbe(path("s.hdr"), img);
+  const Bytes file = read_file_bytes(path("s.hdr"));
+  const Bytes marker = {2, 2, 0, std::uint8_t(w)};
+  const auto first = std::search(file.begin(), file.end(), marker.begin(), marker.end()) - file.begin();
+  const Bytes lines(file.begin() + first, file.end());
+  std::mt19937 rng(3);
+  std::vector<std::uint8_t> a(4 * w + rgbe_detail::kSlack), b(a.size());
+  for (int trial = 0; trial < 20000; ++trial) {
+    Bytes buf = lines;
+    const int flips = trial % 4;  // 0: the valid scanlines
+    for (int k = 0; k < flips; ++k) buf[rng() % buf.size()] = static_cast<std::uint8_t>(rng());
+    buf.resize(rng() % (buf.size() + 1));
+    const std::size_t n = buf.size();
+    buf.resize(n + rgbe_detail::kSlack);
+    const auto d = rgbe_detail::decode_scanline(buf.data(), n, w, a.data());
+    const auto e = rgbe_detail::scanline_extent(buf.data(), n, w, b.data());
+    ASSERT_EQ(static_cast<int>(d.status), static_cast<int>(e.status)) << "trial " << trial;
+    if (d.status == rgbe_detail::ScanStatus::kOk) {
+      ASSERT_EQ(d.used, e.used) << "trial " << trial;
+    }
+  }
 }
 
 }  // namespace

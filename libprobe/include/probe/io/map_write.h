@@ -1,7 +1,9 @@
 // Writing a tool's output map: patched when the input is an EXR file whose compression gives
-// back exactly what it was given (only the chunks holding changed rows are re-encoded; every
-// other chunk and attribute is copied), otherwise written whole with the input's compression
-// when it is exact, else zip. One decision for every tool that edits a map.
+// back exactly what it was given and the output is EXR (only the chunks holding changed rows are
+// re-encoded; every other chunk and attribute is copied), or the input is a top-down RGBE file
+// and the output RGBE (only the changed rows' scanlines are encoded, the others copied);
+// otherwise written whole, an EXR with the input's compression when it is exact, else zip. One
+// decision for every tool that edits a map.
 #pragma once
 
 #include "probe/core/diagnostics.h"

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace probe {
 
@@ -38,11 +39,20 @@ std::unique_ptr<RowSource> open_rgbe(const std::string& path);
 // to it; pixels whose largest channel is ≤ 1e-32 are written as 0 (as Radiance's setcolr).
 // Throws IoError(kExitCantCreate) when the file cannot be created, IoError(kExitIo) when a
 // write fails.
+// Large images are encoded on set_rgbe_threads' threads.
 void write_rgbe(const std::string& path, const Image& img);
 
-// Threads open_rgbe's readers may use: 1 decodes on the calling thread only; 0 (the default:
-// when the machine has two or more cores) or more lets large strips be converted to float on
-// a second thread while the first decodes. Never more than two.
+// As write_rgbe, but the scanline of every row not in changed_rows is copied byte for byte from
+// source, the RGBE file img was read from (so those rows keep exactly the source's pixels, in
+// its own scanline style), and only the changed rows are encoded. Returns false, with the reason
+// in *why_not and nothing left at path, when source cannot be patched: its scanlines are stored
+// bottom-up (+Y), its size is not img's, or it no longer reads (changed since it was read).
+bool write_rgbe_patched(const std::string& path, const std::string& source, const Image& img,
+                        const std::vector<int>& changed_rows, std::string* why_not);
+
+// Threads the RGBE reader and writer may use: 1 works on the calling thread only; 0 (the
+// default) one per core. open_rgbe's readers use at most two (a large strip is converted to
+// float on the second while the first decodes); write_rgbe encodes a large image's rows on all.
 void set_rgbe_threads(int threads);
 
 // True when head (the first n bytes of a file) starts with `#?RADIANCE` or `#?RGBE`.
