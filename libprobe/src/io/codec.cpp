@@ -3,10 +3,18 @@
 #include "core/parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <vector>
 
 namespace probe {
+namespace {
+
+std::atomic<int> g_strip_threads{0};  // set_strip_threads
+
+}  // namespace
+
+void set_strip_threads(int threads) { g_strip_threads.store(std::max(threads, 0)); }
 
 Image read_all(RowSource& src) {
   Image img = Image::uninitialized(src.width(), src.height());
@@ -46,7 +54,10 @@ void for_each_strip(RowSource& src,
     // Member 1 reads the next strip while member 0 hands this one to fn; with no second thread
     // to be had, the read follows. fn's failure is the one reported when both fail.
     std::exception_ptr fn_failure, fill_failure;
-    const int team = run_team(2, more ? 2 : 1, [&](int t) {
+    // Why not with --threads 1: a batch runs one tool a core (make -j), where a read-ahead
+    // thread only contends with the other jobs, and is spawned again for every strip.
+    const bool ahead = more && worker_count(g_strip_threads.load(std::memory_order_relaxed)) >= 2;
+    const int team = run_team(2, ahead ? 2 : 1, [&](int t) {
       try {
         if (t == 1) {
           fill(next);

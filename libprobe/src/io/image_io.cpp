@@ -264,6 +264,7 @@ Image read_image(const std::string& path, const ReadOptions& opt, PixelCensus* c
 void set_io_threads(int threads) {
   set_exr_threads(threads);
   set_rgbe_threads(threads);
+  set_strip_threads(threads);
 }
 
 std::string extension_of(const std::string& path) {

@@ -49,4 +49,9 @@ void for_each_strip(RowSource& src,
                     const std::function<void(int y0, int n, const float* r, const float* g,
                                              const float* b)>& fn);
 
+// Threads for_each_strip may use: 1 reads each strip on the calling thread, after fn has had the
+// previous one; 0 (the default: when the machine has two or more cores) or more reads ahead on
+// a second thread.
+void set_strip_threads(int threads);
+
 }  // namespace probe

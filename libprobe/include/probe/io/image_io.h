@@ -128,7 +128,8 @@ std::vector<std::string> write_image(const std::string& path, const Image& img,
 // does not commit.
 std::vector<std::string> write_image(AtomicOutput& out, const Image& img, const WriteOptions& opt);
 
-// Threads the decoders may use (OpenEXR's pool, the RGBE converter); 0 = one per core.
+// Threads the decoders may use (OpenEXR's pool, the RGBE converter, for_each_strip's
+// read-ahead); 0 = one per core.
 void set_io_threads(int threads);
 
 // The lower-case extension of path without the dot ("" if none).
