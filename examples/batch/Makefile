@@ -7,8 +7,8 @@
 #   cut.exr, lights.json       the sun and bright sources cut out (probe-sun-extract, which writes
 #                      the QA row too: one read of the probe for the three); with CUT_FORMAT=probe
 #                      an .hdr probe's cut map is cut.hdr (its scanlines copied, only the cut
-#                      rows encoded, instead of a new zip EXR: the rules then cost about half for
-#                      .hdr probes), used by every later step
+#                      rows encoded, instead of a new zip EXR: the extraction and compensation
+#                      of an .hdr probe then cost about a third less), used by every later step
 #   compensated.json   the lights with the sun compensated against the clear sky (probe-compensate)
 #   reconstructed.json, reconstructed.exr   when DIR/NAME.site exists (probe-reconstruct; the file
 #                      holds its options, one per line, e.g. "--place=Bryansk, Russia",
