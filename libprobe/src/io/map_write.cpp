@@ -17,14 +17,19 @@ MapWrite write_map(AtomicOutput& out, const std::string& target, const std::stri
   const std::string ext = target == "-" ? "exr" : extension_of(target);
   const bool exr_out = ext == "exr";
   const bool rgbe_out = ext == "hdr" || ext == "pic" || ext == "rgbe";
-  // format: ImageMeta::format of the inputs patcher can copy from; name: the format's name.
-  auto patch = [&](const char* format, const char* name, auto&& patcher) {
+  // format: ImageMeta::format of the inputs patcher can copy from; name: the format's name;
+  // option: the option that asks for a whole write, if any.
+  auto patch = [&](const char* format, const char* name, const char* option, auto&& patcher) {
     if (source == "-") {
       w.reason = "the input is standard input";
       return false;
     }
     if (img.meta.format != format) {
       w.reason = std::string("the input is not ") + name;
+      return false;
+    }
+    if (option) {
+      w.reason = option;
       return false;
     }
     bool patched = false;
@@ -37,11 +42,10 @@ MapWrite write_map(AtomicOutput& out, const std::string& target, const std::stri
     return true;
   };
   if (exr_out) {
-    if (o.float_out) w.reason = "--float";
-    else if (o.compression) w.reason = "--compression";
-    else if (patch("openexr", "EXR", write_exr_patched)) return w;
+    const char* option = o.float_out ? "--float" : o.compression ? "--compression" : nullptr;
+    if (patch("openexr", "EXR", option, write_exr_patched)) return w;
   } else if (rgbe_out) {
-    if (patch("rgbe", "RGBE", write_rgbe_patched)) return w;
+    if (patch("rgbe", "RGBE", nullptr, write_rgbe_patched)) return w;  // RGBE has one precision, one coding
   } else {
     w.reason = "the output is neither EXR nor RGBE";
   }

@@ -112,9 +112,10 @@ void write_rgbe(const std::string& path, const Image& img) {
   const std::string header = make_header(img);
   write_or_throw(f.get(), header.data(), header.size(), path);
   const int w = img.width(), h = img.height();
-  // Why rounds: each round's rows are encoded on every core (encoding is ~4× the time of
-  // writing the bytes), then written in order; ~2^20 pixels a round (~4 MB of scanlines) keeps
-  // the buffers small whatever the size. Tasks of ~2^16 pixels hand the rows out evenly.
+  // Why rounds: each round's rows are encoded on every core (the encoding, not the writing, is
+  // most of the time: probe-convert of a 16k map to .hdr took 0.69× the wall time of the one-thread
+  // writer), then written in order; ~2^20 pixels a round (~4 MB of scanlines) keeps the buffers
+  // small whatever the size. Tasks of ~2^16 pixels hand the rows out evenly.
   constexpr std::size_t kRoundPixels = std::size_t{1} << 20;
   constexpr std::size_t kTaskPixels = std::size_t{1} << 16;
   const int round = static_cast<int>(std::clamp<std::size_t>(kRoundPixels / w, 1, h));
