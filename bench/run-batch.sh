@@ -18,7 +18,8 @@
 #   rules     make qa.tsv and every compensated.json: the analysis and extraction, then
 #             probe-compensate on each.
 # Reported: wall s and CPU s (user + sys, of make and its children), seconds per probe, and
-# the ratios rules / bare and qa / bare (wall and CPU).
+# the ratios rules / bare and qa / bare (wall and CPU). The Makefile's variables pass through the
+# environment: CUT_FORMAT=probe bench/run-batch.sh ... times .hdr probes' cut maps as cut.hdr.
 set -eu
 build=$(cd "${1:-build}" && pwd)
 count=${2:-100}
