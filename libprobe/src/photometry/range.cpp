@@ -95,15 +95,21 @@ void RangeAnalysis::note_channel_max(float m, bool is_neutral) {
   if (m >= near_floor_) near_max_[m] += is_neutral ? 1 : 0;
 }
 
-void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, const float* b) {
-  const int parts = statistics_ ? kParts : 1;
+void RangeAnalysis::add_rows(int y0, int n, const float* r, const float* g, const float* b,
+                             const std::function<void()>& alongside) {
   const int first = statistics_ ? 0 : 1;
-  if (threads_ == 1 || parts == 1) {
-    for (int t = first; t < kParts; ++t) add_rows_part(t, y0, n, r, g, b);
+  // Tasks first … kParts − 1 are the parts, task kParts the one alongside.
+  const int tasks = kParts - first + (alongside ? 1 : 0);
+  const auto run = [&](int t) {
+    if (first + t < kParts) add_rows_part(first + t, y0, n, r, g, b);
+    else alongside();
+  };
+  if (threads_ == 1 || tasks == 1) {
+    for (int t = 0; t < tasks; ++t) run(t);
     return;
   }
-  parallel_for(parts, 1, threads_, [&](int t0, int t1) {
-    for (int t = t0; t < t1; ++t) add_rows_part(first + t, y0, n, r, g, b);
+  parallel_for(tasks, 1, threads_, [&](int t0, int t1) {
+    for (int t = t0; t < t1; ++t) run(t);
   });
 }
 

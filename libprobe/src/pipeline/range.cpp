@@ -2,7 +2,6 @@
 #include "probe/pipeline/range.h"
 
 #include "probe/core/error.h"
-#include "core/parallel.h"
 #include "probe/core/json_text.h"
 #include "probe/core/number_format.h"
 #include "probe/photometry/range.h"
@@ -205,12 +204,7 @@ Row analyse(const RangeJob& o, const std::string& path, std::size_t index, const
       analysis.add_rows(y0, n, r, g, b);
       return;
     }
-    parallel_for(RangeAnalysis::kParts + 1, 1, o.threads, [&](int t0, int t1) {
-      for (int t = t0; t < t1; ++t) {
-        if (t < RangeAnalysis::kParts) analysis.add_rows_part(t, y0, n, r, g, b);
-        else builder->add_rows(y0, n, r, g, b);
-      }
-    });
+    analysis.add_rows(y0, n, r, g, b, [&] { builder->add_rows(y0, n, r, g, b); });
   });
   settle_nits(&p, o.probe, analysis.horizontal_units(), diag);
   const RangeResult res = analysis.finish(p.nits.nits_per_unit);

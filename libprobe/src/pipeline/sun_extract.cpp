@@ -1,8 +1,6 @@
 // probe-sun-extract's pipeline (probe/pipeline/sun_extract.h).
 #include "probe/pipeline/sun_extract.h"
 
-#include "core/parallel.h"
-
 #include "probe/core/error.h"
 #include "probe/core/number_format.h"
 #include "probe/io/image_io.h"
@@ -81,16 +79,10 @@ SunExtractResult run_sun_extract(const SunExtractJob& job, const Diagnostics& di
     // Lat-long: only the tiles around bright pixels (SourceMapBuilder); when they fall short
     // the extraction makes the whole map from the image.
     builder.emplace(*p.layout, p.weights, /*chroma=*/false);
-    // The statistics, the defects and the map: a part each, on the cores there are.
-    const int first_part = qa_out ? 0 : 1;
-    const int tasks = RangeAnalysis::kParts - first_part + 1;
+    // The statistics, the defects and the map: a task each, on the cores there are.
+    analysis->set_threads(job.extract.threads);
     read_probe(&p, [&](int y0, int n, const float* rr, const float* g, const float* b) {
-      parallel_for(tasks, 1, job.extract.threads, [&](int t0, int t1) {
-        for (int t = t0; t < t1; ++t) {
-          if (t + 1 < tasks) analysis->add_rows_part(first_part + t, y0, n, rr, g, b);
-          else builder->add_rows(y0, n, rr, g, b);
-        }
-      });
+      analysis->add_rows(y0, n, rr, g, b, [&] { builder->add_rows(y0, n, rr, g, b); });
     });
   } catch (const Error& err) {
     // The QA row of a file that cannot be read says so, as probe-range's does.

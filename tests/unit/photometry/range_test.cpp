@@ -187,5 +187,34 @@ TEST(Range, RealProbesAgreeWithDirectComputation) {
   if (!missing.empty()) GTEST_SKIP() << "checked only the sample; not found: " << missing.front() << " and " << missing.size() - 1 << " more";
 }
 
+// A task alongside (a second pass over the same strip) runs once a strip, on any thread count,
+// with or without the statistics, and the analysis gives the same bits as without it.
+TEST(Range, AddRowsRunsATaskAlongsideTheParts) {
+  Image img = filled(64, 32, 0.5f);
+  for (int i = 0; i < 64; ++i) set(img, i, i % 32, 1.0f + static_cast<float>(i));
+  const Layout layout(LayoutKind::kLatLong, 64, 32);
+  for (bool statistics : {true, false}) {
+    RangeAnalysis plain(layout, kGrey, 4, false, statistics);
+    plain.add_rows(0, 32, img.plane(0), img.plane(1), img.plane(2));
+    const RangeResult want = plain.finish(179.0);
+    for (int threads : {1, 2, 3}) {
+      RangeAnalysis a(layout, kGrey, 4, false, statistics);
+      a.set_threads(threads);
+      int calls = 0;
+      for (int y0 = 0; y0 < 32; y0 += 8) {
+        const std::size_t o = static_cast<std::size_t>(y0) * 64;
+        a.add_rows(y0, 8, img.plane(0) + o, img.plane(1) + o, img.plane(2) + o, [&] { ++calls; });
+      }
+      const RangeResult got = a.finish(179.0);
+      EXPECT_EQ(calls, 4) << "threads " << threads << " statistics " << statistics;
+      EXPECT_EQ(got.horizontal_illuminance_lux, want.horizontal_illuminance_lux);
+      EXPECT_EQ(got.whole.mean, want.whole.mean);
+      EXPECT_EQ(got.whole.percentiles, want.whole.percentiles);
+      EXPECT_EQ(got.defects.peak_luminance, want.defects.peak_luminance);
+      EXPECT_EQ(got.defects.max_channel, want.defects.max_channel);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace probe

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -58,12 +59,16 @@ class RangeAnalysis {
   // the probe needs), without the luminance statistics' histograms — a third of the pass.
   RangeAnalysis(const Layout& layout, const std::array<double, 3>& weights, int plateau_pixels = 4,
                 bool half_source = false, bool statistics = true);
-  // Rows y0 … y0+n−1, in order.
-  void add_rows(int y0, int n, const float* r, const float* g, const float* b);
+  // Rows y0 … y0+n−1, in order. alongside, when given, is one more task of the same strip
+  // (another pass over it, such as SourceMapBuilder's), run with the parts on the threads there
+  // are, after them on one thread.
+  void add_rows(int y0, int n, const float* r, const float* g, const float* b,
+                const std::function<void()>& alongside = {});
   // The pass in kParts independent parts: 0 the luminance statistics, 1 the illuminance
   // integrals and the defects. Each keeps its own sums in pixel order, so the parts of a strip
   // may run on different threads at once and the results stay the same bits as one thread's.
-  // add_rows runs them all, on up to set_threads() threads (default 1).
+  // add_rows runs them all (without statistics, part 1 only), on up to set_threads() threads
+  // (default 1).
   static constexpr int kParts = 2;
   void add_rows_part(int part, int y0, int n, const float* r, const float* g, const float* b);
   void set_threads(int threads) { threads_ = threads; }
