@@ -109,6 +109,9 @@ void fill_span(std::uint8_t* dst, std::uint8_t value, int len) {
 // New style: after the (2, 2, hi, lo) marker, each of R, G, B, E as its own run-length record
 // of chunks: count > 128 repeats the next byte count − 128 times, else count literal bytes.
 // p must be readable kSlack bytes past n, planes writable kSlack bytes past 4 × width.
+// Without Decode the records are only walked (planes untouched): scanline_extent's, with the
+// same checks.
+template <bool Decode>
 ScanOutcome decode_new_style(const std::uint8_t* p, std::size_t n, int width,
                              std::uint8_t* planes) {
   std::size_t i = 4;
@@ -122,12 +125,13 @@ ScanOutcome decode_new_style(const std::uint8_t* p, std::size_t n, int width,
         const int count = code - 128;
         if (count > width - x) return bad("a run overflows the scanline");
         if (i >= n) return need_more();
-        fill_span(dst + x, p[i++], count);
+        if constexpr (Decode) fill_span(dst + x, p[i], count);
+        ++i;
         x += count;
       } else {
         if (code > width - x) return bad("a literal span overflows the scanline");
         if (n - i < std::size_t(code)) return need_more();
-        copy_span(dst + x, p + i, code);
+        if constexpr (Decode) copy_span(dst + x, p + i, code);
         i += code;
         x += code;
       }
@@ -185,37 +189,25 @@ void rgbe_planes_to_float(const std::uint8_t* planes, int width, float* r, float
   planes_to_float_scalar(pr, pg, pb, pe, x, width, r, g, b);
 }
 
-ScanOutcome decode_scanline(const std::uint8_t* p, std::size_t n, int width,
-                            std::uint8_t* planes) {
+namespace {
+
+template <bool Decode>
+ScanOutcome scanline(const std::uint8_t* p, std::size_t n, int width, std::uint8_t* planes) {
   if (n < 4) return need_more();
   // Why: a valid pixel always has a mantissa ≥ 128, so (2, 2, hi < 128, lo) marks new style.
-  if (p[0] == 2 && p[1] == 2 && (p[2] & 0x80) == 0) {
-    if (((p[2] << 8) | p[3]) != width) return bad("its RLE length does not match the width");
-    return decode_new_style(p, n, width, planes);
-  }
-  return decode_old_style(p, n, width, planes);
+  if (!(p[0] == 2 && p[1] == 2 && (p[2] & 0x80) == 0)) return decode_old_style(p, n, width, planes);
+  if (((p[2] << 8) | p[3]) != width) return bad("its RLE length does not match the width");
+  return decode_new_style<Decode>(p, n, width, planes);
+}
+
+}  // namespace
+
+ScanOutcome decode_scanline(const std::uint8_t* p, std::size_t n, int width, std::uint8_t* planes) {
+  return scanline<true>(p, n, width, planes);
 }
 
 ScanOutcome scanline_extent(const std::uint8_t* p, std::size_t n, int width, std::uint8_t* planes) {
-  if (n < 4) return need_more();
-  if (!(p[0] == 2 && p[1] == 2 && (p[2] & 0x80) == 0)) return decode_old_style(p, n, width, planes);
-  if (((p[2] << 8) | p[3]) != width) return bad("its RLE length does not match the width");
-  // decode_new_style's walk and checks, without the copies.
-  std::size_t i = 4;
-  for (int c = 0; c < 4; ++c) {
-    int x = 0;
-    while (x < width) {
-      if (i >= n) return need_more();
-      const int code = p[i++];
-      const int count = code > 128 ? code - 128 : code;
-      if (count > width - x) return bad(code > 128 ? "a run overflows the scanline" : "a literal span overflows the scanline");
-      const std::size_t bytes = code > 128 ? 1 : std::size_t(code);
-      if (n - i < bytes) return need_more();
-      i += bytes;
-      x += count;
-    }
-  }
-  return {ScanStatus::kOk, i, true, ""};
+  return scanline<false>(p, n, width, planes);
 }
 
 void encode_channel(const std::uint8_t* v, int width, std::vector<std::uint8_t>& out) {
